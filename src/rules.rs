@@ -5,8 +5,13 @@
 
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore, StoreError, Update};
-use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Quad, Triple};
+use oxigraph::model::{GraphNameRef, NamedNode, Quad, Triple};
+use oxigraph::sparql::{PreparedSparqlUpdate, SparqlEvaluator};
 use oxigraph::store::Transaction;
+use spargebra::algebra::GraphPattern;
+use spargebra::term::{GraphNamePattern, NamedNodePattern, TermPattern};
+use spargebra::{GraphUpdateOperation, SparqlParser};
+use std::collections::HashSet;
 
 /// The graph holding what is new in the current round.
 pub const DELTA_GRAPH: &str = "https://w3id.org/afford/graph/delta";
@@ -21,13 +26,37 @@ const PROTECTED: [&str; 4] = [
     DELTA_GRAPH,
 ];
 
+/// When an operation of a rule can match something new: read from its algebra.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Trigger {
+    /// Every constant predicate of its `GRAPH afford:delta` patterns: all must be in the delta.
+    pub predicates: Vec<NamedNode>,
+    /// For a delta pattern with a variable predicate `?p` joined elsewhere with `?p c ?o`
+    /// (`subject = true`) or `?o c ?p`: some predicate of the delta must stand there.
+    pub joins: Vec<(NamedNode, bool)>,
+    /// False when a delta pattern sits under UNION, OPTIONAL or MINUS: the operation always runs.
+    pub analysed: bool,
+}
+
+/// One INSERT … WHERE operation of a rule file, prepared once.
+#[derive(Clone)]
+struct Step {
+    prepared: PreparedSparqlUpdate,
+    trigger: Trigger,
+}
+
+/// A rule file: its operations in order.
+#[derive(Clone)]
+struct Rule {
+    source_name: String,
+    steps: Vec<Step>,
+}
+
 /// The loaded rules, in the order they are applied.
 #[derive(Clone)]
 pub struct RuleSet {
-    rules: Vec<Update>,
-    /// Per rule: the predicates of its delta patterns; `None` when one is a variable.
-    triggers: Vec<Option<Vec<NamedNode>>>,
-    /// Per rule: total time spent and the number of runs, for `cargo bench`.
+    rules: Vec<Rule>,
+    /// Per rule: total time spent and the number of operations run, for `cargo bench`.
     timings: Vec<(std::time::Duration, usize)>,
     delta: NamedNode,
     next: NamedNode,
@@ -47,15 +76,16 @@ impl RuleSet {
     /// write anywhere but the `next` graph or that deletes.
     pub fn load(queries: &QuerySource) -> Result<Self, StoreError> {
         let mut rules = Vec::new();
-        let mut triggers = Vec::new();
         for path in queries.list("rules", ".ru")? {
+            // Parsed by the store first, for its file:line:column syntax errors.
             let update = queries.update(&path)?;
             check_rule(&update)?;
-            triggers.push(delta_predicates(&update.text));
-            rules.push(update);
+            rules.push(Rule {
+                source_name: update.source_name.clone(),
+                steps: steps(&update)?,
+            });
         }
         Ok(RuleSet {
-            triggers,
             timings: vec![(std::time::Duration::ZERO, 0); rules.len()],
             rules,
             delta: NamedNode::new_unchecked(DELTA_GRAPH),
@@ -68,6 +98,11 @@ impl RuleSet {
         self.rules.iter().map(|r| r.source_name.as_str()).collect()
     }
 
+    /// The triggers of a rule's operations, in order (for tests and `afford check`).
+    pub fn triggers(&self, rule: usize) -> Vec<&Trigger> {
+        self.rules[rule].steps.iter().map(|s| &s.trigger).collect()
+    }
+
     /// Add `triples` to `graph` and saturate, all in one transaction: on error nothing is written.
     pub fn insert_and_saturate(
         &mut self,
@@ -76,18 +111,16 @@ impl RuleSet {
         graph: Graph,
     ) -> Result<Saturation, StoreError> {
         let mut transaction = store.oxigraph().start_transaction()?;
-        let target = GraphName::NamedNode(graph.node());
-        let delta = GraphName::NamedNode(self.delta.clone());
+        let target = graph.node();
         for triple in triples {
             transaction.insert(triple.as_ref().in_graph(target.as_ref()));
-            transaction.insert(triple.as_ref().in_graph(delta.as_ref()));
         }
-        let saturation = self.saturate(&mut transaction)?;
+        let saturation = self.saturate(&mut transaction, triples)?;
         transaction.commit()?;
         Ok(saturation)
     }
 
-    /// Saturate what is already in the given graphs (after loading files, say).
+    /// Saturate what is already in `graphs` (loaded knowledge), in one transaction.
     pub fn saturate_graphs(
         &mut self,
         store: &KnowledgeStore,
@@ -95,16 +128,12 @@ impl RuleSet {
     ) -> Result<Saturation, StoreError> {
         let triples = store.triples(graphs)?;
         let mut transaction = store.oxigraph().start_transaction()?;
-        let delta = GraphName::NamedNode(self.delta.clone());
-        for triple in &triples {
-            transaction.insert(triple.as_ref().in_graph(delta.as_ref()));
-        }
-        let saturation = self.saturate(&mut transaction)?;
+        let saturation = self.saturate(&mut transaction, &triples)?;
         transaction.commit()?;
         Ok(saturation)
     }
 
-    /// Time spent in each rule so far, with its number of runs.
+    /// Time spent in each rule so far, with its number of operation runs.
     pub fn timings(&self) -> Vec<(&str, std::time::Duration, usize)> {
         self.rules
             .iter()
@@ -113,107 +142,240 @@ impl RuleSet {
             .collect()
     }
 
-    fn saturate(&mut self, transaction: &mut Transaction<'_>) -> Result<Saturation, StoreError> {
+    fn saturate(
+        &mut self,
+        transaction: &mut Transaction<'_>,
+        new: &[Triple],
+    ) -> Result<Saturation, StoreError> {
         let delta = GraphNameRef::NamedNode(self.delta.as_ref());
         let next = GraphNameRef::NamedNode(self.next.as_ref());
         let inferred_node = Graph::Inferred.node();
         let inferred = GraphNameRef::NamedNode(inferred_node.as_ref());
         let mut saturation = Saturation::default();
+        // The delta is known here, so triggers are checked without reading the store, and the
+        // delta is emptied quad by quad (clearing a graph walks every quad it ever held).
+        let mut current: Vec<Triple> = new.to_vec();
+        for triple in &current {
+            transaction.insert(triple.as_ref().in_graph(delta));
+        }
         loop {
             saturation.rounds += 1;
-            for ((rule, timing), trigger) in self
-                .rules
-                .iter()
-                .zip(self.timings.iter_mut())
-                .zip(&self.triggers)
-            {
-                // Semi-naive: a rule none of whose delta patterns can match what is new is skipped.
-                if let Some(predicates) = trigger {
-                    let mut fires = false;
-                    for predicate in predicates {
-                        if transaction
-                            .quads_for_pattern(None, Some(predicate.as_ref()), None, Some(delta))
-                            .next()
-                            .transpose()?
-                            .is_some()
-                        {
-                            fires = true;
-                            break;
-                        }
-                    }
-                    if !fires {
+            let predicates: HashSet<&NamedNode> = current.iter().map(|t| &t.predicate).collect();
+            for (rule, timing) in self.rules.iter().zip(self.timings.iter_mut()) {
+                for step in &rule.steps {
+                    if !fires(&step.trigger, &predicates, transaction)? {
                         continue;
                     }
+                    let started = std::time::Instant::now();
+                    step.prepared
+                        .clone()
+                        .on_transaction(transaction)
+                        .execute()
+                        .map_err(|e| StoreError::Evaluation {
+                            source_name: rule.source_name.clone(),
+                            message: e.to_string(),
+                        })?;
+                    timing.0 += started.elapsed();
+                    timing.1 += 1;
                 }
-                let started = std::time::Instant::now();
-                rule.prepared_for_rules()
-                    .on_transaction(transaction)
-                    .execute()
-                    .map_err(|e| StoreError::Evaluation {
-                        source_name: rule.source_name.clone(),
-                        message: e.to_string(),
-                    })?;
-                timing.0 += started.elapsed();
-                timing.1 += 1;
             }
-            let new: Vec<Quad> = transaction
+            let found: Vec<Quad> = transaction
                 .quads_for_pattern(None, None, None, Some(next))
                 .collect::<Result<_, _>>()?;
-            transaction.clear_graph(delta)?;
-            transaction.clear_graph(next)?;
-            if new.is_empty() {
+            for triple in &current {
+                transaction.remove(triple.as_ref().in_graph(delta));
+            }
+            for quad in &found {
+                transaction.remove(quad.as_ref());
+            }
+            if found.is_empty() {
                 break;
             }
-            for quad in &new {
-                let triple = Triple::from(quad.clone());
+            current = found.into_iter().map(Triple::from).collect();
+            for triple in &current {
                 transaction.insert(triple.as_ref().in_graph(inferred));
                 transaction.insert(triple.as_ref().in_graph(delta));
             }
-            saturation.inferred += new.len();
+            saturation.inferred += current.len();
         }
         Ok(saturation)
     }
 }
 
-/// The predicates of a rule's `GRAPH afford:delta { ?s p ?o }` patterns, expanded through its
-/// PREFIX lines; `None` if any delta pattern has a variable predicate (the rule always runs).
-fn delta_predicates(text: &str) -> Option<Vec<NamedNode>> {
-    let code: Vec<&str> = text
-        .lines()
-        .filter(|l| !l.trim_start().starts_with('#'))
-        .collect();
-    let mut prefixes = std::collections::HashMap::new();
-    for line in &code {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        if words.len() >= 3 && words[0].eq_ignore_ascii_case("PREFIX") {
-            let iri = words[2].trim_start_matches('<').trim_end_matches('>');
-            prefixes.insert(words[1].trim_end_matches(':').to_owned(), iri.to_owned());
+/// Whether an operation can match anything given the predicates now in the delta.
+fn fires(
+    trigger: &Trigger,
+    predicates: &HashSet<&NamedNode>,
+    transaction: &Transaction<'_>,
+) -> Result<bool, StoreError> {
+    if predicates.is_empty() {
+        return Ok(false);
+    }
+    if !trigger.analysed {
+        return Ok(true);
+    }
+    if !trigger.predicates.iter().all(|p| predicates.contains(p)) {
+        return Ok(false);
+    }
+    for (constant, subject) in &trigger.joins {
+        let mut any = false;
+        for predicate in predicates {
+            let term = oxigraph::model::NamedOrBlankNodeRef::from(predicate.as_ref());
+            let mut found = if *subject {
+                transaction.quads_for_pattern(Some(term), Some(constant.as_ref()), None, None)
+            } else {
+                transaction.quads_for_pattern(
+                    None,
+                    Some(constant.as_ref()),
+                    Some(predicate.as_ref().into()),
+                    None,
+                )
+            };
+            if found.next().transpose()?.is_some() {
+                any = true;
+                break;
+            }
+        }
+        if !any {
+            return Ok(false);
         }
     }
-    let code = code.join(" ");
-    let mut predicates = Vec::new();
-    let mut rest = code.as_str();
-    while let Some(at) = rest.find("GRAPH afford:delta") {
-        let after = &rest[at + "GRAPH afford:delta".len()..];
-        let open = after.find('{')?;
-        let close = after.find('}')?;
-        let words: Vec<&str> = after[open + 1..close].split_whitespace().collect();
-        let predicate = words.get(1)?;
-        if predicate.starts_with('?') {
-            return None;
-        }
-        let iri = if let Some(full) = predicate.strip_prefix('<') {
-            full.trim_end_matches('>').to_owned()
-        } else if *predicate == "a" {
-            format!("{}type", crate::ontology::vocab::RDF)
-        } else {
-            let (prefix, local) = predicate.split_once(':')?;
-            format!("{}{local}", prefixes.get(prefix)?)
-        };
-        predicates.push(NamedNode::new(iri).ok()?);
-        rest = &after[close..];
+    Ok(true)
+}
+
+/// Each operation of a rule file as its own prepared update with its trigger.
+fn steps(update: &Update) -> Result<Vec<Step>, StoreError> {
+    let parsed = SparqlParser::new()
+        .parse_update(&update.text)
+        .map_err(|e| StoreError::syntax(&update.source_name, &e))?;
+    let delta = NamedNode::new_unchecked(DELTA_GRAPH);
+    Ok(parsed
+        .operations
+        .into_iter()
+        .map(|operation| {
+            let trigger = match &operation {
+                GraphUpdateOperation::DeleteInsert { pattern, .. } => trigger_of(pattern, &delta),
+                _ => Trigger::default(),
+            };
+            let single = spargebra::Update {
+                base_iri: parsed.base_iri.clone(),
+                operations: vec![operation],
+            };
+            let mut prepared = SparqlEvaluator::new().for_update(single);
+            for dataset in prepared.using_datasets_mut() {
+                if dataset.is_default_dataset() {
+                    dataset.set_default_graph_as_union();
+                }
+            }
+            Step { prepared, trigger }
+        })
+        .collect())
+}
+
+/// The delta patterns of a WHERE clause, as a trigger.
+fn trigger_of(pattern: &GraphPattern, delta: &NamedNode) -> Trigger {
+    let mut inside = Vec::new();
+    let mut outside = Vec::new();
+    let mut analysed = true;
+    collect(
+        pattern,
+        delta,
+        false,
+        true,
+        &mut inside,
+        &mut outside,
+        &mut analysed,
+    );
+    if inside.is_empty() {
+        // A rule that reads no delta would be re-run for nothing; run it whenever there is news.
+        return Trigger::default();
     }
-    Some(predicates)
+    let mut trigger = Trigger {
+        analysed,
+        ..Trigger::default()
+    };
+    for (_, predicate, _) in &inside {
+        match predicate {
+            NamedNodePattern::NamedNode(p) => {
+                if !trigger.predicates.contains(p) {
+                    trigger.predicates.push(p.clone());
+                }
+            }
+            NamedNodePattern::Variable(variable) => {
+                for (s, p, o) in &outside {
+                    let NamedNodePattern::NamedNode(constant) = p else {
+                        continue;
+                    };
+                    let is =
+                        |t: &TermPattern| matches!(t, TermPattern::Variable(v) if v == variable);
+                    if is(s) {
+                        trigger.joins.push((constant.clone(), true));
+                    } else if is(o) {
+                        trigger.joins.push((constant.clone(), false));
+                    }
+                }
+            }
+        }
+    }
+    trigger
+}
+
+type Pattern = (TermPattern, NamedNodePattern, TermPattern);
+
+/// Sort a WHERE clause's triple patterns into those inside `GRAPH delta` and the rest; only
+/// patterns every solution must match (joined, filtered) count.
+fn collect(
+    pattern: &GraphPattern,
+    delta: &NamedNode,
+    in_delta: bool,
+    required: bool,
+    inside: &mut Vec<Pattern>,
+    outside: &mut Vec<Pattern>,
+    analysed: &mut bool,
+) {
+    match pattern {
+        GraphPattern::Bgp { patterns } => {
+            if required {
+                let target = if in_delta { inside } else { outside };
+                target.extend(
+                    patterns
+                        .iter()
+                        .map(|t| (t.subject.clone(), t.predicate.clone(), t.object.clone())),
+                );
+            } else if in_delta {
+                *analysed = false;
+            }
+        }
+        GraphPattern::Path { .. } => {}
+        GraphPattern::Graph { name, inner } => {
+            let is_delta = matches!(name, NamedNodePattern::NamedNode(n) if n == delta);
+            if is_delta && !required {
+                *analysed = false;
+            }
+            collect(inner, delta, is_delta, required, inside, outside, analysed);
+        }
+        GraphPattern::Join { left, right } => {
+            collect(left, delta, in_delta, required, inside, outside, analysed);
+            collect(right, delta, in_delta, required, inside, outside, analysed);
+        }
+        GraphPattern::Filter { inner, .. }
+        | GraphPattern::Extend { inner, .. }
+        | GraphPattern::Distinct { inner }
+        | GraphPattern::Reduced { inner }
+        | GraphPattern::Project { inner, .. } => {
+            collect(inner, delta, in_delta, required, inside, outside, analysed)
+        }
+        GraphPattern::LeftJoin { left, right, .. } | GraphPattern::Minus { left, right } => {
+            collect(left, delta, in_delta, required, inside, outside, analysed);
+            collect(right, delta, in_delta, false, inside, outside, analysed);
+        }
+        GraphPattern::Union { left, right } => {
+            collect(left, delta, in_delta, false, inside, outside, analysed);
+            collect(right, delta, in_delta, false, inside, outside, analysed);
+        }
+        // Anything else (sub-selects with slices or groups, services, values): no claim.
+        _ => *analysed = false,
+    }
 }
 
 /// A rule may only insert into the `next` graph: no DELETE, no graph management, no other target.
@@ -222,52 +384,53 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         source_name: update.source_name.clone(),
         message,
     };
-    let code: String = update
-        .text
-        .lines()
-        .filter(|line| !line.trim_start().starts_with('#'))
-        .collect::<Vec<_>>()
-        .join("\n");
-    let upper = code.to_ascii_uppercase();
-    for word in [
-        "DELETE", "CLEAR", "DROP", "LOAD", "MOVE", "COPY", "CREATE", "WITH ",
-    ] {
-        if upper.contains(word) {
-            return Err(refuse(format!(
-                "a rule may only INSERT into GRAPH afford:next; found {}",
-                word.trim()
-            )));
-        }
-    }
-    for protected in PROTECTED {
-        let local = protected.rsplit('/').next().unwrap_or(protected);
-        let prefixed = format!("GRAPH AFFORD:{}", local.to_ascii_uppercase());
-        let full = format!("GRAPH <{}>", protected.to_ascii_uppercase());
-        // Rules read `delta` (GRAPH afford:delta in WHERE) but must not write it or any other graph.
-        for (index, _) in upper.match_indices("INSERT") {
-            let template_end = upper[index..]
-                .find("WHERE")
-                .map_or(upper.len(), |e| index + e);
-            let template = &upper[index..template_end];
-            if template.contains(&prefixed) || template.contains(&full) {
-                return Err(refuse(format!(
-                    "a rule may not write into <{protected}>: expected INSERT {{ GRAPH afford:next {{ ... }} }}"
-                )));
+    let parsed = SparqlParser::new()
+        .parse_update(&update.text)
+        .map_err(|e| StoreError::syntax(&update.source_name, &e))?;
+    let only_insert = |found: &str| {
+        refuse(format!(
+            "a rule may only INSERT into GRAPH afford:next; found {found}"
+        ))
+    };
+    for operation in &parsed.operations {
+        let insert = match operation {
+            GraphUpdateOperation::DeleteInsert {
+                delete,
+                insert,
+                using,
+                ..
+            } => {
+                if !delete.is_empty() {
+                    return Err(only_insert("DELETE"));
+                }
+                if using.is_some() {
+                    return Err(only_insert("USING"));
+                }
+                insert
             }
-        }
-    }
-    for (index, _) in upper.match_indices("INSERT") {
-        let template_end = upper[index..]
-            .find("WHERE")
-            .map_or(upper.len(), |e| index + e);
-        if !upper[index..template_end].contains("GRAPH AFFORD:NEXT")
-            && !upper[index..template_end]
-                .contains(&format!("GRAPH <{}>", NEXT_GRAPH.to_ascii_uppercase()))
-        {
-            return Err(refuse(
-                "a rule must write into GRAPH afford:next: expected INSERT { GRAPH afford:next { ... } }"
-                    .to_owned(),
-            ));
+            GraphUpdateOperation::InsertData { .. } => return Err(only_insert("INSERT DATA")),
+            GraphUpdateOperation::DeleteData { .. } => return Err(only_insert("DELETE")),
+            GraphUpdateOperation::Load { .. } => return Err(only_insert("LOAD")),
+            GraphUpdateOperation::Clear { .. } => return Err(only_insert("CLEAR")),
+            GraphUpdateOperation::Create { .. } => return Err(only_insert("CREATE")),
+            GraphUpdateOperation::Drop { .. } => return Err(only_insert("DROP")),
+        };
+        for quad in insert {
+            match &quad.graph_name {
+                GraphNamePattern::NamedNode(graph) if graph.as_str() == NEXT_GRAPH => {}
+                GraphNamePattern::NamedNode(graph) if PROTECTED.contains(&graph.as_str()) => {
+                    return Err(refuse(format!(
+                        "a rule may not write into <{}>: expected INSERT {{ GRAPH afford:next {{ ... }} }}",
+                        graph.as_str()
+                    )));
+                }
+                _ => {
+                    return Err(refuse(
+                        "a rule must write into GRAPH afford:next: expected INSERT { GRAPH afford:next { ... } }"
+                            .to_owned(),
+                    ));
+                }
+            }
         }
     }
     Ok(())
@@ -297,18 +460,36 @@ mod tests {
     }
 
     #[test]
-    fn delta_triggers_are_read_from_the_rule_text() {
-        let queries = QuerySource::embedded();
-        let text = queries.text("rules/60_affordances.ru").unwrap().1;
-        let predicates = delta_predicates(&text).unwrap();
+    fn triggers_are_read_from_the_rule_algebra() {
+        let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
+        let iri = |s: &str| NamedNode::new_unchecked(s);
+        let rdfs = |l: &str| iri(&format!("{}{l}", crate::ontology::vocab::RDFS));
+        let owl = |l: &str| iri(&format!("{}{l}", crate::ontology::vocab::OWL));
+        // 60: the affords restriction of an attempt, all three predicates new together.
         assert_eq!(
-            predicates,
-            vec![NamedNode::new_unchecked(
-                "http://www.w3.org/2000/01/rdf-schema#subClassOf"
-            )]
+            rules.triggers(5),
+            vec![&Trigger {
+                predicates: vec![rdfs("subClassOf"), owl("onProperty"), owl("someValuesFrom")],
+                joins: vec![],
+                analysed: true,
+            }]
         );
-        let generic = queries.text("rules/30_inverse_properties.ru").unwrap().1;
-        assert_eq!(delta_predicates(&generic), None);
+        // 30: a variable predicate, joined with `?property owl:inverseOf ?inverse`.
+        let inverse = rules.triggers(2);
+        assert_eq!(inverse.len(), 2);
+        assert!(inverse[0].predicates.is_empty());
+        assert_eq!(inverse[0].joins, vec![(owl("inverseOf"), true)]);
+        assert_eq!(inverse[1].joins, vec![(owl("inverseOf"), false)]);
+    }
+
+    #[test]
+    fn a_delta_pattern_under_optional_makes_no_claim() {
+        let text = "PREFIX afford: <https://w3id.org/afford/graph/>\n\
+                    INSERT { GRAPH afford:next { ?s <urn:p> ?o } } WHERE { ?s <urn:q> ?o \
+                    OPTIONAL { GRAPH afford:delta { ?s <urn:r> ?o } } }";
+        let update = Update::parse("optional.ru", text).unwrap();
+        let steps = steps(&update).unwrap();
+        assert!(!steps[0].trigger.analysed);
     }
 
     #[test]

@@ -103,7 +103,8 @@ fn export_rdf_xml_loads_back_with_the_same_triples() {
 }
 
 /// The example questions over one saved trial (ontology approach, seed 3, cap 16): the figures
-/// this build's simulator and policy give; the 2 l bottle takes 16 failed attempts (grasp errors).
+/// this build's simulator and policy give: ten attempts, one failure (the large salt box slips
+/// from an above grasp at small force).
 #[test]
 fn example_queries_over_a_saved_knowledge_base() {
     let dir = tempfile::tempdir().unwrap();
@@ -117,24 +118,25 @@ fn example_queries_over_a_saved_knowledge_base() {
     };
     assert_eq!(
         csv("queries/examples/failures_by_kind.rq"),
-        "failure,attempts\ngrasp error,16\nlift error,1\n"
+        "failure,attempts\nlift error,1\n"
     );
     let types = csv("queries/examples/learned_object_types.rq");
     assert_eq!(types.lines().count(), 10, "{types}");
     assert!(
-        types.contains("https://w3id.org/afford/learned#CylinderLarge,cylinder,large,16,"),
+        types.contains("https://w3id.org/afford/learned#BoxLarge,box,large,2,"),
         "{types}"
     );
     assert_eq!(
-        csv("queries/examples/success_rate_by_region.rq")
-            .lines()
-            .last(),
-        Some("above,13,8,0.615384615384615384")
+        csv("queries/examples/success_rate_by_region.rq"),
+        "region,attempts,successes,rate\nabove,10,9,0.9\n"
     );
     let by_force = csv("queries/examples/success_rate_by_force.rq");
-    assert!(by_force.contains("none,4,0,0\n"), "{by_force}");
+    assert_eq!(
+        by_force,
+        "force,attempts,successes,rate\nsmall,4,3,0.75\nlarge,6,6,1\n"
+    );
     let successes = csv("queries/examples/successful_grasps_by_object_type.rq");
-    assert_eq!(successes.lines().count(), 9, "{successes}");
+    assert_eq!(successes.lines().count(), 10, "{successes}");
     assert!(
         successes.contains("learned#ComplexSmall,above,small\n"),
         "{successes}"

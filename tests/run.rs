@@ -105,20 +105,7 @@ fn experiment_csv_is_the_same_on_one_and_two_threads() {
 }
 
 #[test]
-fn oracle_needs_one_attempt_everywhere_it_can() {
-    // Every object but the 2 l bottle (which nothing lifts) takes exactly one attempt.
-    let run = afford(&[
-        "experiment",
-        "--approach",
-        "oracle",
-        "--trials",
-        "20",
-        "--cap",
-        "16",
-    ]);
-    assert_eq!(run.status, 0, "{}", run.stderr);
-    assert!(run.stdout.contains("approach oracle"), "{}", run.stdout);
-    assert!(run.stdout.contains("cap_hits 20"), "{}", run.stdout);
+fn oracle_needs_one_attempt_everywhere() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("oracle.csv");
     let run = afford(&[
@@ -127,14 +114,51 @@ fn oracle_needs_one_attempt_everywhere_it_can() {
         "oracle",
         "--trials",
         "20",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("approach oracle"), "{}", run.stdout);
+    assert!(run.stdout.contains("cap_hits 0"), "{}", run.stdout);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    for line in text.lines().skip(1) {
+        assert!(line.contains(",1.0000,1.0000,1.0000,20,0,oracle"), "{line}");
+    }
+}
+
+/// A 2 l bottle added to the lab is lifted by no grasp (two 20 N pads at µ 0.5 hold less than
+/// its weight): each of its visits ends at the cap, counts as the cap, and the run names it.
+#[test]
+fn an_object_no_grasp_lifts_ends_by_the_cap_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("oracle.csv");
+    let heavy = crate::util::data("two_litre_bottle.ttl");
+    let run = afford(&[
+        "experiment",
+        "--approach",
+        "oracle",
+        "--ontology",
+        "ontology",
+        "--ontology",
+        &heavy,
+        "--trials",
+        "20",
         "--cap",
         "16",
         "--out",
         csv.to_str().unwrap(),
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("cap_hits 20"), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("visits ended at the cap without a success: coke-2l (20)"),
+        "{}",
+        run.stdout
+    );
+    // Ten positions; the mean at each is 1 + 15 × (share of trials with the bottle there).
     let text = std::fs::read_to_string(&csv).unwrap();
-    // Mean at a position = 1 + 15 × (share of trials with the bottle there) / 1, from 1 and 16.
+    assert_eq!(text.lines().count(), 11);
     for line in text.lines().skip(1) {
         let fields: Vec<&str> = line.split(',').collect();
         let mean: f64 = fields[1].parse().unwrap();
@@ -144,9 +168,8 @@ fn oracle_needs_one_attempt_everywhere_it_can() {
     }
 }
 
-/// Seed 3, 20 trials, cap 16, on the shipped lab: the figures this build produces. The 2 l bottle
-/// is lifted by no grasp (two 20 N pads at µ 0.5 carry less than its weight), so every trial has
-/// exactly one capped visit, wherever the bottle came in the order.
+/// Seed 3, 20 trials, cap 16, on the shipped lab: the figures this build produces. Every object
+/// is lifted by some grasp; the first objects of a trial take most attempts.
 #[test]
 fn ontology_curve_with_fixed_seed() {
     let dir = tempfile::tempdir().unwrap();
@@ -165,20 +188,20 @@ fn ontology_curve_with_fixed_seed() {
         csv.to_str().unwrap(),
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
-    assert!(run.stdout.contains("cap_hits 20"), "{}", run.stdout);
+    assert!(run.stdout.contains("cap_hits 0"), "{}", run.stdout);
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(
         text,
         "position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n\
-         1,2.4500,0.9897,3.9103,20,1,ontology\n\
-         2,2.2000,0.7527,3.6473,20,1,ontology\n\
-         3,3.5500,1.1771,5.9229,20,3,ontology\n\
-         4,2.6000,0.5871,4.6129,20,2,ontology\n\
-         5,2.5000,0.4766,4.5234,20,2,ontology\n\
+         1,1.7500,1.3264,2.1736,20,0,ontology\n\
+         2,1.4000,1.1378,1.6622,20,0,ontology\n\
+         3,1.4500,0.9683,1.9317,20,0,ontology\n\
+         4,1.1000,0.9651,1.2349,20,0,ontology\n\
+         5,1.0000,1.0000,1.0000,20,0,ontology\n\
          6,1.0000,1.0000,1.0000,20,0,ontology\n\
-         7,2.5000,0.4766,4.5234,20,2,ontology\n\
-         8,4.0000,1.3021,6.6979,20,4,ontology\n\
-         9,4.8500,1.9523,7.7477,20,5,ontology\n"
+         7,1.0000,1.0000,1.0000,20,0,ontology\n\
+         8,1.0500,0.9520,1.1480,20,0,ontology\n\
+         9,1.0500,0.9520,1.1480,20,0,ontology\n"
     );
 }
 

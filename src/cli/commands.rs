@@ -419,6 +419,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             result.curve.cap_hits(),
             elapsed.as_secs_f64()
         );
+        out += &capped_visits_line(&result.trials, &session.catalogue);
         print(out.as_bytes());
         curves.push((result.policy, result.curve));
     }
@@ -451,4 +452,31 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         save_knowledge(&runner.store, path)?;
     }
     Ok(())
+}
+
+/// Which objects' visits ended at the cap without a success, so a user sees an unliftable object.
+fn capped_visits_line(
+    trials: &[afford::experiment::TrialRecord],
+    catalogue: &afford::catalogue::Catalogue,
+) -> String {
+    let mut counts = vec![0usize; catalogue.objects.len()];
+    for trial in trials {
+        for (&object, &capped) in trial.order.iter().zip(&trial.capped) {
+            counts[object] += usize::from(capped);
+        }
+    }
+    let named: Vec<String> = counts
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(i, n)| format!("{} ({n})", catalogue.objects[i].id))
+        .collect();
+    if named.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "visits ended at the cap without a success: {}\n\n",
+            named.join(", ")
+        )
+    }
 }

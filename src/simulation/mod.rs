@@ -373,7 +373,7 @@ pub fn reference_objects() -> Vec<ObjectModel> {
     vec![
         bottle("small", 0.065, 0.205, 0.54),
         bottle("medium", 0.080, 0.270, 1.06),
-        bottle("large", 0.105, 0.335, 2.1),
+        bottle("large", 0.090, 0.310, 1.34),
         salt("small", 0.070, 0.040, 0.100, 0.27),
         salt("medium", 0.090, 0.055, 0.140, 0.53),
         salt("large", 0.120, 0.070, 0.180, 1.05),

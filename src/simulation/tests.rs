@@ -199,18 +199,10 @@ fn outcome_table_has_successes_failures_and_failure_kinds() {
                 episode.penetration_m * 1000.0
             );
         }
-        // An object whose weight beats the friction of two pads at full force cannot be
-        // lifted by any grasp: that is physics, not a failure of the simulator.
+        // Every lab object is within what two pads at full force can carry, and is lifted.
         let carry = 2.0 * object.friction * gripper.max_force_n;
-        if carry > object.mass_kg * G {
-            assert!(successes >= 1, "{name} is never lifted");
-        } else {
-            assert_eq!(successes, 0, "{name} lifted beyond what friction allows");
-            println!(
-                "{name}: weight {:.1} N exceeds 2 µ F_max = {carry:.1} N: no grasp can lift it",
-                object.mass_kg * G
-            );
-        }
+        assert!(carry > object.mass_kg * G, "{name} outweighs the pads");
+        assert!(successes >= 1, "{name} is never lifted");
     }
     assert!(kinds.len() >= 3, "failure kinds: {kinds:?}");
     assert!(!kinds.contains(&Outcome::SimulationError));
@@ -286,7 +278,22 @@ fn grasp_error_no_force_leaves_the_small_box_on_the_table() {
 
 #[test]
 fn grasp_error_large_bottle_outweighs_the_fingertip_friction() {
-    let episode = run("coke bottle large", Region::Middle, Force::Large);
+    // A 2 l bottle (2.13 kg): two 20 N pads at µ 0.5 hold 20 N against its 20.9 N weight.
+    let two_litre = ObjectModel {
+        name: "coke bottle 2 l".into(),
+        geometry: Geometry::Cylinder {
+            diameter: 0.105,
+            height: 0.335,
+        },
+        mass_kg: 2.13,
+        friction: 0.5,
+    };
+    let episode = simulate(
+        &two_litre,
+        Grasp::new(Region::Middle, Force::Large),
+        &EpisodeConfig::default(),
+    )
+    .unwrap();
     assert_outcome(&episode, Outcome::GraspError);
     assert!(episode.lift_height_m.abs() < 0.005);
     assert!(episode.cause.contains("less than its"), "{}", episode.cause);

@@ -194,13 +194,6 @@ impl Update {
     }
 }
 
-impl Update {
-    /// The parsed update, for the rules engine to run inside its own transaction.
-    pub(crate) fn prepared_for_rules(&self) -> PreparedSparqlUpdate {
-        self.prepared.clone()
-    }
-}
-
 /// The solutions of a SELECT, materialised.
 #[derive(Debug, Default)]
 pub struct Solutions {
