@@ -6,6 +6,7 @@ use crate::knowledge::KnowledgeWriter;
 use crate::ontology::load::Document;
 use crate::policy::Policy;
 use crate::policy::baseline::{OraclePolicy, RandomPolicy};
+use crate::policy::hybrid::HybridPolicy;
 use crate::policy::ontology::OntologyPolicy;
 use crate::policy::voting::{Terms, Ties, VotingPolicy};
 use crate::rules::RuleSet;
@@ -23,6 +24,8 @@ pub enum Approach {
     Random,
     /// Always a successful grasp.
     Oracle,
+    /// Rules while evidence is thin, votes once it is not, with failure diagnosis (Section IV).
+    Hybrid,
 }
 
 impl Approach {
@@ -33,6 +36,7 @@ impl Approach {
             Approach::Voting => "voting",
             Approach::Random => "random",
             Approach::Oracle => "oracle",
+            Approach::Hybrid => "hybrid",
         }
     }
 }
@@ -48,6 +52,10 @@ pub struct PolicyOptions {
     pub ties: Ties,
     /// Voting: exclude grasps already tried in the visit.
     pub no_repeat: bool,
+    /// Hybrid: related attempts from which votes decide instead of rules.
+    pub switch: usize,
+    /// Hybrid: use the failure diagnosis.
+    pub diagnosis: bool,
 }
 
 impl Default for PolicyOptions {
@@ -57,6 +65,8 @@ impl Default for PolicyOptions {
             terms: Terms::EQ1,
             ties: Ties::Random,
             no_repeat: false,
+            switch: crate::policy::hybrid::DEFAULT_SWITCH,
+            diagnosis: true,
         }
     }
 }
@@ -89,6 +99,11 @@ impl RunnerFactory<'_> {
                 self.options.no_repeat,
             )?),
             Approach::Random => Box::new(RandomPolicy),
+            Approach::Hybrid => Box::new(HybridPolicy::new(
+                self.queries,
+                self.options.switch,
+                self.options.diagnosis,
+            )?),
             Approach::Oracle => Box::new(OraclePolicy {
                 successes: self.world.successes(),
             }),

@@ -373,7 +373,15 @@ fn collect(
             collect(left, delta, in_delta, false, inside, outside, analysed);
             collect(right, delta, in_delta, false, inside, outside, analysed);
         }
-        // Anything else (sub-selects with slices or groups, services, values): no claim.
+        GraphPattern::Values { .. } => {}
+        GraphPattern::OrderBy { inner, .. } | GraphPattern::Slice { inner, .. } => {
+            collect(inner, delta, in_delta, required, inside, outside, analysed)
+        }
+        // An aggregate yields a row even over no match: what is under it is not required.
+        GraphPattern::Group { inner, .. } => {
+            collect(inner, delta, in_delta, false, inside, outside, analysed)
+        }
+        // A service, or anything newer: no claim.
         _ => *analysed = false,
     }
 }
@@ -444,9 +452,9 @@ mod tests {
     fn shipped_rules_load_in_order() {
         let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
         let names = rules.names();
-        assert_eq!(names.len(), 6);
+        assert_eq!(names.len(), 7);
         assert!(names[0].ends_with("10_object_type_index.ru"));
-        assert!(names[5].ends_with("60_affordances.ru"));
+        assert!(names[6].ends_with("70_diagnosis.ru"));
     }
 
     #[test]

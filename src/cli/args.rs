@@ -107,6 +107,8 @@ pub enum Command {
         literal: bool,
         #[command(flatten)]
         voting: VotingArgs,
+        #[command(flatten)]
+        hybrid: HybridArgs,
         /// Write the curve as CSV.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
@@ -222,6 +224,18 @@ pub struct VotingArgs {
     pub no_repeat: bool,
 }
 
+/// Options of the hybrid approach.
+#[derive(Debug, Clone, Args)]
+pub struct HybridArgs {
+    /// Hybrid: recorded attempts on object types of the same shape or size from which V of
+    /// Eq. 1 decides instead of the ontology's rules.
+    #[arg(long, value_name = "N", default_value_t = afford::policy::hybrid::DEFAULT_SWITCH)]
+    pub switch: usize,
+    /// Hybrid: ignore the failure diagnosis (rule 70_diagnosis).
+    #[arg(long)]
+    pub no_diagnosis: bool,
+}
+
 /// Approaches for `experiment`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ApproachArg {
@@ -233,6 +247,8 @@ pub enum ApproachArg {
     Random,
     /// Always a successful grasp (the floor).
     Oracle,
+    /// Rules while evidence is thin, V of Eq. 1 once it is not, with failure diagnosis.
+    Hybrid,
 }
 
 /// Output formats of `explain`.

@@ -1,6 +1,6 @@
 //! The simulation and experiment commands.
 
-use super::args::{ApproachArg, Inputs, VotingArgs, WorldArgs};
+use super::args::{ApproachArg, HybridArgs, Inputs, VotingArgs, WorldArgs};
 use super::{options, print};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
@@ -145,6 +145,7 @@ pub struct ExperimentArgs {
     pub threads: Option<usize>,
     pub literal: bool,
     pub voting: VotingArgs,
+    pub hybrid: HybridArgs,
     pub out: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
 }
@@ -160,6 +161,7 @@ fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, E
         terms,
         ties,
         no_repeat: voting.no_repeat,
+        ..PolicyOptions::default()
     })
 }
 
@@ -368,7 +370,11 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
     let session = Session::open(&options(inputs, &[]))?;
     let perceived = experiment::perceive_catalogue(&session.catalogue)?;
     let world = world_table(&session, &EpisodeConfig::default())?;
-    let options = policy_options(args.literal, &args.voting)?;
+    let options = PolicyOptions {
+        switch: args.hybrid.switch,
+        diagnosis: !args.hybrid.no_diagnosis,
+        ..policy_options(args.literal, &args.voting)?
+    };
     let config = ExperimentConfig {
         trials: args.trials,
         seed: args.seed,
@@ -385,6 +391,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             ApproachArg::Voting => Approach::Voting,
             ApproachArg::Random => Approach::Random,
             ApproachArg::Oracle => Approach::Oracle,
+            ApproachArg::Hybrid => Approach::Hybrid,
         };
         let factory = RunnerFactory {
             documents: &session.documents,
@@ -436,6 +443,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             Some(ApproachArg::Voting) => Approach::Voting,
             Some(ApproachArg::Random) => Approach::Random,
             Some(ApproachArg::Oracle) => Approach::Oracle,
+            Some(ApproachArg::Hybrid) => Approach::Hybrid,
             _ => Approach::Ontology,
         };
         let factory = RunnerFactory {

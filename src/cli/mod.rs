@@ -61,6 +61,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             voting,
             out,
             save_kb,
+            hybrid,
             inputs,
         } => commands::experiment(
             commands::ExperimentArgs {
@@ -71,6 +72,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 threads,
                 literal,
                 voting,
+                hybrid,
                 out,
                 save_kb,
             },

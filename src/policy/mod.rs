@@ -3,6 +3,7 @@
 //! baselines do not read it.
 
 pub mod baseline;
+pub mod hybrid;
 pub mod ontology;
 pub mod voting;
 

@@ -27,6 +27,9 @@ pub struct Evidence {
     pub shape: BTreeSet<Grasp>,
     /// Grasps that failed on the object type itself.
     pub failed: BTreeSet<Grasp>,
+    /// Recorded attempts on object types sharing the object's shape or size (how thick the
+    /// evidence is, for the hybrid policy's switch).
+    pub related_attempts: usize,
 }
 
 /// The ontology approach.
@@ -68,6 +71,9 @@ impl OntologyPolicy {
             };
             let grasp = Grasp::new(region, force);
             let success = flag(row, "success");
+            if flag(row, "sameShape") || flag(row, "sameSize") {
+                evidence.related_attempts += 1;
+            }
             if success && flag(row, "sameType") {
                 evidence.known.insert(grasp);
             }

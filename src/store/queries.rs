@@ -24,6 +24,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "examples/success_rate_by_region.rq",
     "examples/successful_grasps_by_object_type.rq",
     "policy/ontology_evidence.rq",
+    "policy/diagnosis.rq",
     "voting/votes.rq",
     "rules/10_object_type_index.ru",
     "rules/20_object_type_membership.ru",
@@ -31,6 +32,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "rules/40_action_index.ru",
     "rules/50_successful_actions.ru",
     "rules/60_affordances.ru",
+    "rules/70_diagnosis.ru",
 ];
 
 /// Where the engine's SPARQL comes from.

@@ -1,0 +1,440 @@
+//! Beyond the paper (Section IV): a hybrid of the ontology's rules and the voting function, with
+//! failure diagnosis.
+//!
+//! - A known successful grasp of the object's own type is taken, as the ontology approach does.
+//! - Grasps the diagnosis rules out for this object type are excluded (queries/policy/diagnosis.rq
+//!   reads the remedies rule 70_diagnosis gave each failed action): `anotherRegion` rules out the
+//!   region at every force, `moreForce` the region at that force and below; failed and tried grasps
+//!   are not repeated.
+//! - While the evidence is thin (fewer than `switch` recorded attempts on object types sharing the
+//!   object's shape or size) the ontology's cascade chooses (actionSize ∩ actionShape, actionShape,
+//!   actionSize); once it is not, or when the cascade has nothing left, the largest V of Eq. 1 over
+//!   the grasps left (queries/voting/votes.rq).
+//! - `graspFromAbove` makes grasps of the region above preferred among the candidates.
+
+use super::ontology::{Evidence, OntologyPolicy};
+use super::voting::{Terms, Ties, VotingPolicy};
+use super::{Choice, Policy, Situation, force_of, region_of};
+use crate::domain::{Grasp, Region};
+use crate::error::Error;
+use crate::ontology::vocab::grasping;
+use crate::store::queries::QuerySource;
+use crate::store::{KnowledgeStore, Query};
+use oxigraph::model::{NamedNode, Term};
+use rand::prelude::*;
+use rand::rngs::StdRng;
+use std::collections::BTreeSet;
+
+/// Attempts on related object types from which the hybrid trusts V over the rules, by default.
+/// Chosen by `afford figures` (the hybrid's switch sweep): the nominal lab's curve is flat from
+/// here on.
+pub const DEFAULT_SWITCH: usize = 4;
+
+/// What the diagnosis says about an object type.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Diagnosis {
+    /// Grasps ruled out.
+    pub ruled_out: BTreeSet<Grasp>,
+    /// Whether a failure suggested a grasp from above.
+    pub prefer_above: bool,
+}
+
+/// The hybrid policy.
+#[derive(Clone)]
+pub struct HybridPolicy {
+    ontology: OntologyPolicy,
+    voting: VotingPolicy,
+    diagnosis_query: Query,
+    /// Related attempts from which V decides instead of the rules.
+    pub switch: usize,
+    /// Whether the diagnosis rules' remedies are used.
+    pub diagnosis: bool,
+    /// How often each branch decided, for reports: (known, rules, votes).
+    pub branches: [usize; 3],
+}
+
+impl HybridPolicy {
+    /// The policy with the shipped (or overridden) queries.
+    pub fn new(queries: &QuerySource, switch: usize, diagnosis: bool) -> Result<Self, Error> {
+        Ok(HybridPolicy {
+            ontology: OntologyPolicy::new(queries, false)?,
+            voting: VotingPolicy::new(queries, Terms::EQ1, Ties::Random, true)?,
+            diagnosis_query: queries.query("policy/diagnosis.rq")?,
+            switch,
+            diagnosis,
+            branches: [0; 3],
+        })
+    }
+
+    /// The diagnosis of the object type with this shape and size.
+    pub fn diagnose(
+        &self,
+        store: &KnowledgeStore,
+        shape: &NamedNode,
+        size: &NamedNode,
+    ) -> Result<Diagnosis, Error> {
+        let solutions = store.select(
+            &self.diagnosis_query,
+            &[
+                ("shape", shape.clone().into()),
+                ("size", size.clone().into()),
+            ],
+        )?;
+        let more_force = Term::from(grasping("moreForce"));
+        let another_region = Term::from(grasping("anotherRegion"));
+        let from_above = Term::from(grasping("graspFromAbove"));
+        let mut diagnosis = Diagnosis::default();
+        for row in &solutions.rows {
+            let (Some(region), Some(force), Some(remedy)) = (
+                row.get("region").and_then(region_of),
+                row.get("force").and_then(force_of),
+                row.get("remedy"),
+            ) else {
+                continue;
+            };
+            if *remedy == another_region {
+                diagnosis
+                    .ruled_out
+                    .extend(Grasp::ALL.into_iter().filter(|g| g.region == region));
+            } else if *remedy == more_force {
+                diagnosis.ruled_out.extend(
+                    Grasp::ALL
+                        .into_iter()
+                        .filter(|g| g.region == region && g.force <= force),
+                );
+            } else if *remedy == from_above {
+                diagnosis.prefer_above = true;
+            }
+        }
+        Ok(diagnosis)
+    }
+}
+
+/// The branch the hybrid takes, and its candidates, before votes are read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Step {
+    /// Known successful grasps of the object type.
+    Known(Vec<Grasp>),
+    /// The ontology's cascade while evidence is thin: its reason and candidates.
+    Rules(&'static str, Vec<Grasp>),
+    /// V decides among these grasps.
+    Votes(Vec<Grasp>),
+}
+
+/// The hybrid's decision before votes: which grasps are allowed, and which branch chooses.
+pub fn plan(evidence: &Evidence, diagnosis: &Diagnosis, tried: &[Grasp], switch: usize) -> Step {
+    let open = |g: &Grasp| !evidence.failed.contains(g) && !tried.contains(g);
+    let mut allowed: Vec<Grasp> = Grasp::ALL
+        .into_iter()
+        .filter(|g| open(g) && !diagnosis.ruled_out.contains(g))
+        .collect();
+    if allowed.is_empty() {
+        // The diagnosis ruled out everything left: trust the grasps not yet failed instead.
+        allowed = Grasp::ALL.into_iter().filter(open).collect();
+    }
+    if allowed.is_empty() {
+        allowed = Grasp::ALL.to_vec();
+    }
+    let prefer = |candidates: Vec<Grasp>| -> Vec<Grasp> {
+        if diagnosis.prefer_above {
+            let above: Vec<Grasp> = candidates
+                .iter()
+                .copied()
+                .filter(|g| g.region == Region::Above)
+                .collect();
+            if !above.is_empty() {
+                return above;
+            }
+        }
+        candidates
+    };
+    let within = |set: &BTreeSet<Grasp>| -> Vec<Grasp> {
+        allowed
+            .iter()
+            .copied()
+            .filter(|g| set.contains(g))
+            .collect()
+    };
+    let known = within(&evidence.known);
+    if !known.is_empty() {
+        return Step::Known(known);
+    }
+    if evidence.related_attempts < switch {
+        let both: BTreeSet<Grasp> = evidence
+            .size
+            .intersection(&evidence.shape)
+            .copied()
+            .collect();
+        for (reason, candidates) in [
+            ("actionSize ∩ actionShape", within(&both)),
+            ("actionShape", within(&evidence.shape)),
+            ("actionSize", within(&evidence.size)),
+        ] {
+            if !candidates.is_empty() {
+                return Step::Rules(reason, prefer(candidates));
+            }
+        }
+    }
+    Step::Votes(prefer(allowed))
+}
+
+impl Policy for HybridPolicy {
+    fn name(&self) -> String {
+        let mut name = format!("hybrid (switch {})", self.switch);
+        if !self.diagnosis {
+            name.push_str(" without diagnosis");
+        }
+        name
+    }
+
+    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+        let object = situation.object;
+        let evidence = self.ontology.evidence(
+            situation.store,
+            &Term::from(object.shape.clone()),
+            &Term::from(object.size.clone()),
+        )?;
+        let diagnosis = if self.diagnosis {
+            self.diagnose(situation.store, &object.shape, &object.size)?
+        } else {
+            Diagnosis::default()
+        };
+        let excluded = diagnosis.ruled_out.len();
+        let (grasp, reason) = match plan(&evidence, &diagnosis, situation.tried, self.switch) {
+            Step::Known(candidates) => {
+                self.branches[0] += 1;
+                let grasp = *candidates.choose(rng).expect("never empty");
+                (
+                    grasp,
+                    "known successful action of this object type".to_owned(),
+                )
+            }
+            Step::Rules(reason, candidates) => {
+                self.branches[1] += 1;
+                let grasp = *candidates.choose(rng).expect("never empty");
+                (
+                    grasp,
+                    format!(
+                        "rules ({} related attempts < {}): {reason}",
+                        evidence.related_attempts, self.switch
+                    ),
+                )
+            }
+            Step::Votes(candidates) => {
+                self.branches[2] += 1;
+                let rows = self
+                    .voting
+                    .votes(situation.store, &object.shape, &object.size)?;
+                let pool: Vec<_> = rows
+                    .into_iter()
+                    .filter(|row| candidates.contains(&row.grasp))
+                    .collect();
+                let choice = super::voting::decide(
+                    &pool,
+                    Terms::EQ1,
+                    Ties::Random,
+                    false,
+                    situation.tried,
+                    rng,
+                )?;
+                (choice.grasp, choice.reason)
+            }
+        };
+        Ok(Choice {
+            grasp,
+            reason: format!("hybrid: {reason}; diagnosis rules out {excluded} grasp(s)"),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::{Force, Outcome};
+    use crate::policy::Perceived;
+    use rand::SeedableRng;
+
+    fn g(region: Region, force: Force) -> Grasp {
+        Grasp::new(region, force)
+    }
+
+    fn kb(attempts: &[(&str, &str, Grasp, Outcome)]) -> KnowledgeStore {
+        let (store, mut writer) = crate::knowledge::empty_for_tests();
+        for (shape, size, grasp, outcome) in attempts {
+            writer
+                .record(&store, &grasping(shape), &grasping(size), *grasp, *outcome)
+                .unwrap();
+        }
+        store
+    }
+
+    fn policy() -> HybridPolicy {
+        HybridPolicy::new(&QuerySource::embedded(), DEFAULT_SWITCH, true).unwrap()
+    }
+
+    #[test]
+    fn a_position_error_rules_out_the_region_at_every_force() {
+        let store = kb(&[(
+            "cylinder",
+            "small",
+            g(Region::Bottom, Force::Small),
+            Outcome::PositionError,
+        )]);
+        let diagnosis = policy()
+            .diagnose(&store, &grasping("cylinder"), &grasping("small"))
+            .unwrap();
+        let bottom: BTreeSet<Grasp> = Grasp::ALL
+            .into_iter()
+            .filter(|g| g.region == Region::Bottom)
+            .collect();
+        assert_eq!(diagnosis.ruled_out, bottom);
+        assert!(!diagnosis.prefer_above);
+        // Another object type's diagnosis is its own.
+        let other = policy()
+            .diagnose(&store, &grasping("box"), &grasping("small"))
+            .unwrap();
+        assert_eq!(other, Diagnosis::default());
+    }
+
+    #[test]
+    fn a_lift_error_rules_out_that_force_and_weaker_at_the_region() {
+        let store = kb(&[(
+            "box",
+            "large",
+            g(Region::Middle, Force::Small),
+            Outcome::LiftError,
+        )]);
+        let diagnosis = policy()
+            .diagnose(&store, &grasping("box"), &grasping("large"))
+            .unwrap();
+        assert_eq!(
+            diagnosis.ruled_out,
+            [
+                g(Region::Middle, Force::NoForce),
+                g(Region::Middle, Force::Small)
+            ]
+            .into_iter()
+            .collect()
+        );
+    }
+
+    #[test]
+    fn a_grasp_error_asks_for_more_force_and_prefers_a_grasp_from_above() {
+        let store = kb(&[(
+            "complex",
+            "small",
+            g(Region::Top, Force::NoForce),
+            Outcome::GraspError,
+        )]);
+        let diagnosis = policy()
+            .diagnose(&store, &grasping("complex"), &grasping("small"))
+            .unwrap();
+        assert!(diagnosis.prefer_above);
+        assert_eq!(
+            diagnosis.ruled_out,
+            [g(Region::Top, Force::NoForce)].into_iter().collect()
+        );
+        // With no other evidence, V chooses among grasps from above.
+        let evidence = Evidence {
+            failed: [g(Region::Top, Force::NoForce)].into_iter().collect(),
+            ..Evidence::default()
+        };
+        let Step::Votes(candidates) = plan(&evidence, &diagnosis, &[], DEFAULT_SWITCH) else {
+            panic!("expected votes");
+        };
+        assert_eq!(candidates.len(), 4);
+        assert!(candidates.iter().all(|g| g.region == Region::Above));
+    }
+
+    #[test]
+    fn known_success_then_rules_while_thin_then_votes() {
+        let top_small = g(Region::Top, Force::Small);
+        let known = Evidence {
+            known: [top_small].into_iter().collect(),
+            ..Evidence::default()
+        };
+        assert_eq!(
+            plan(&known, &Diagnosis::default(), &[], 4),
+            Step::Known(vec![top_small])
+        );
+        let thin = Evidence {
+            shape: [top_small].into_iter().collect(),
+            related_attempts: 3,
+            ..Evidence::default()
+        };
+        assert_eq!(
+            plan(&thin, &Diagnosis::default(), &[], 4),
+            Step::Rules("actionShape", vec![top_small])
+        );
+        let thick = Evidence {
+            related_attempts: 4,
+            ..thin
+        };
+        assert!(matches!(
+            plan(&thick, &Diagnosis::default(), &[], 4),
+            Step::Votes(c) if c.len() == 16
+        ));
+    }
+
+    #[test]
+    fn when_the_diagnosis_rules_out_everything_left_it_is_set_aside() {
+        let diagnosis = Diagnosis {
+            ruled_out: Grasp::ALL.into_iter().collect(),
+            prefer_above: false,
+        };
+        let tried = [g(Region::Top, Force::Large)];
+        let Step::Votes(candidates) = plan(&Evidence::default(), &diagnosis, &tried, 0) else {
+            panic!("expected votes");
+        };
+        assert_eq!(candidates.len(), 15);
+        assert!(!candidates.contains(&tried[0]));
+    }
+
+    #[test]
+    fn chooses_through_the_store_and_counts_its_branches() {
+        let store = kb(&[
+            (
+                "cylinder",
+                "small",
+                g(Region::Bottom, Force::Large),
+                Outcome::PositionError,
+            ),
+            (
+                "cylinder",
+                "small",
+                g(Region::Top, Force::Medium),
+                Outcome::Success,
+            ),
+        ]);
+        let mut policy = policy();
+        let object = Perceived {
+            index: 0,
+            shape: grasping("cylinder"),
+            size: grasping("small"),
+        };
+        let mut rng = StdRng::seed_from_u64(1);
+        let situation = Situation {
+            store: &store,
+            object: &object,
+            tried: &[],
+        };
+        let choice = policy.choose(&situation, &mut rng).unwrap();
+        assert_eq!(choice.grasp, g(Region::Top, Force::Medium));
+        assert!(choice.reason.contains("known"), "{}", choice.reason);
+        assert!(choice.reason.contains("rules out 4"), "{}", choice.reason);
+        // A new size of cylinder: two related attempts (thin), so the rules pick actionShape.
+        let medium = Perceived {
+            size: grasping("medium"),
+            ..object
+        };
+        let situation = Situation {
+            store: &store,
+            object: &medium,
+            tried: &[],
+        };
+        let choice = policy.choose(&situation, &mut rng).unwrap();
+        assert_eq!(choice.grasp, g(Region::Top, Force::Medium));
+        assert!(choice.reason.contains("actionShape"), "{}", choice.reason);
+        assert_eq!(policy.branches, [1, 1, 0]);
+    }
+}
