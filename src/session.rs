@@ -67,6 +67,11 @@ impl Session {
             }
             data.push(document);
         }
+        // A knowledge base importing itself (or another given one importing it back) is a cycle too.
+        if !data.is_empty() {
+            let all: Vec<&Document> = documents.iter().chain(data.iter()).collect();
+            load::check_import_cycles(&all)?;
+        }
         let store = KnowledgeStore::new();
         store.load_documents(&documents, Graph::Ontology)?;
         store.load_documents(&data, Graph::Learned)?;

@@ -108,3 +108,62 @@ fn protege_rdf_xml_with_catalog_is_checked_and_simulated() {
         run.stdout
     );
 }
+
+#[test]
+fn import_cycle_names_file_and_cycle() {
+    let run = afford(&["check", "tests/data/cycle/a.ttl"]);
+    assert_bad_input(
+        &run,
+        &[
+            "afford: tests/data/cycle/a.ttl: owl:imports cycle: <https://example.org/cycle/a> -> <https://example.org/cycle/b> -> <https://example.org/cycle/a>",
+        ],
+    );
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    assert!(run.stdout.is_empty(), "{}", run.stdout);
+}
+
+#[test]
+fn ontology_importing_itself_is_a_cycle() {
+    let run = afford(&["check", "tests/data/cycle/self.ttl"]);
+    assert_bad_input(
+        &run,
+        &[
+            "self.ttl: owl:imports cycle: <https://example.org/cycle/self> -> <https://example.org/cycle/self>",
+        ],
+    );
+}
+
+/// A catalog mapping an import back to the importing file used to load that file forever.
+#[test]
+fn catalog_mapping_an_import_to_its_importer_is_a_cycle() {
+    let run = afford(&["check", "tests/data/cycle/catalog/looped.ttl"]);
+    assert_bad_input(
+        &run,
+        &[
+            "looped.ttl: owl:imports cycle: <https://example.org/cycle/looped> -> <https://example.org/cycle/looped>",
+        ],
+    );
+}
+
+#[test]
+fn both_files_of_a_cycle_given_is_still_a_cycle() {
+    let run = afford(&["check", "tests/data/cycle/b.ttl", "tests/data/cycle/a.ttl"]);
+    assert_bad_input(
+        &run,
+        &[
+            "b.ttl: owl:imports cycle: <https://example.org/cycle/b> -> <https://example.org/cycle/a> -> <https://example.org/cycle/b>",
+        ],
+    );
+}
+
+#[test]
+fn knowledge_base_importing_itself_is_a_cycle() {
+    let run = afford(&[
+        "query",
+        "-e",
+        "ASK {}",
+        "--data",
+        "tests/data/cycle/self.ttl",
+    ]);
+    assert_bad_input(&run, &["self.ttl: owl:imports cycle"]);
+}

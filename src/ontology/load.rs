@@ -8,7 +8,7 @@ use horned_owl::ontology::component_mapped::ComponentMappedOntology;
 use horned_owl::ontology::set::SetOntology;
 use oxigraph::io::{RdfFormat, RdfParser};
 use oxigraph::model::{NamedOrBlankNode, Term, Triple};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -78,6 +78,14 @@ fn at(position: &Option<Position>) -> String {
     position.map(|p| format!(":{p}")).unwrap_or_default()
 }
 
+fn arrows(cycle: &[String]) -> String {
+    cycle
+        .iter()
+        .map(|iri| format!("<{iri}>"))
+        .collect::<Vec<_>>()
+        .join(" -> ")
+}
+
 /// Why an ontology could not be loaded. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -119,6 +127,14 @@ pub enum LoadError {
         source_name: String,
         /// The imported ontology.
         iri: String,
+    },
+    /// Ontologies import each other, or one imports itself.
+    #[error("{source_name}: owl:imports cycle: {}", arrows(.cycle))]
+    ImportCycle {
+        /// The file stating the first import of the cycle.
+        source_name: String,
+        /// The ontology IRIs along the cycle, the first repeated at the end.
+        cycle: Vec<String>,
     },
     /// A folder held no ontology file.
     #[error("{source_name}: no ontology file (expected .ttl, .owl, .rdf, .nt, .ofn or .owx)")]
@@ -380,7 +396,7 @@ pub fn embedded_documents() -> Vec<Document> {
 /// A folder contributes every ontology file in it. An import is satisfied by a document already
 /// loaded that declares the imported IRI (as ontology or version IRI); else by the
 /// catalog-v001.xml beside the importing file; else by a file beside it that declares it.
-/// Each document is read once, so import cycles end.
+/// Each file is read once; an import cycle is refused.
 pub fn load_with_imports(paths: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
     let mut documents: Vec<Document> = Vec::new();
     let mut seen_files: BTreeSet<PathBuf> = BTreeSet::new();
@@ -397,14 +413,25 @@ pub fn load_with_imports(paths: &[PathBuf]) -> Result<Vec<Document>, LoadError> 
             vec![path.clone()]
         };
         for file in files {
-            let key = std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
-            if seen_files.insert(key) {
+            if seen_files.insert(file_key(&file)) {
                 documents.push(read_file(&file)?);
             }
         }
     }
-    resolve_imports(&mut documents, &mut seen_files)?;
+    let aliases = resolve_imports(&mut documents)?;
+    let all: Vec<&Document> = documents.iter().collect();
+    find_import_cycle(&all, &aliases)?;
     Ok(documents)
+}
+
+/// A file's identity: its canonical path when it has one.
+fn file_key(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// Refuse an `owl:imports` cycle among documents loaded together (an ontology and its data, say).
+pub fn check_import_cycles(documents: &[&Document]) -> Result<(), LoadError> {
+    find_import_cycle(documents, &HashMap::new())
 }
 
 /// True when the document declares this ontology (as ontology or version IRI).
@@ -412,39 +439,143 @@ pub fn declares(document: &Document, iri: &str) -> bool {
     document.declared.iter().any(|d| d == iri)
 }
 
-fn resolve_imports(
-    documents: &mut Vec<Document>,
-    seen_files: &mut BTreeSet<PathBuf>,
-) -> Result<(), LoadError> {
+/// Load what the documents import, transitively. Returns the imports a catalog resolved to a file
+/// declaring another IRI: imported IRI to the index of that file's document.
+fn resolve_imports(documents: &mut Vec<Document>) -> Result<HashMap<String, usize>, LoadError> {
     // Parsed sibling files, kept so a folder is scanned at most once per import search.
     let mut sibling_cache: HashMap<PathBuf, Option<Document>> = HashMap::new();
+    let mut aliases: HashMap<String, usize> = HashMap::new();
     let mut index = 0;
     while index < documents.len() {
         let imports = documents[index].imports.clone();
         for iri in imports {
-            if documents.iter().any(|d| declares(d, &iri)) {
+            if aliases.contains_key(&iri) || documents.iter().any(|d| declares(d, &iri)) {
                 continue;
             }
             let importer = &documents[index];
             let found = find_import(importer, &iri, &mut sibling_cache)?;
-            match found {
-                Some(document) => {
-                    if let Some(path) = &document.path {
-                        seen_files.insert(std::fs::canonicalize(path).unwrap_or(path.clone()));
-                    }
-                    documents.push(document);
+            let Some(document) = found else {
+                return Err(LoadError::UnresolvedImport {
+                    source_name: importer.source_name.clone(),
+                    iri,
+                });
+            };
+            // A catalog may map the IRI to a file declaring another one, even to a file already
+            // loaded: reading that again would load it twice, or forever if it imports the IRI.
+            let key = document.path.as_deref().map(file_key);
+            let loaded = key.as_ref().and_then(|key| {
+                documents
+                    .iter()
+                    .position(|d| d.path.as_deref().map(file_key).as_ref() == Some(key))
+            });
+            match loaded {
+                Some(existing) => {
+                    aliases.insert(iri, existing);
                 }
                 None => {
-                    return Err(LoadError::UnresolvedImport {
-                        source_name: importer.source_name.clone(),
-                        iri,
-                    });
+                    if !declares(&document, &iri) {
+                        aliases.insert(iri, documents.len());
+                    }
+                    documents.push(document);
                 }
             }
         }
         index += 1;
     }
+    Ok(aliases)
+}
+
+/// The first `owl:imports` cycle among the ontologies the documents declare, as an error.
+///
+/// The graph's nodes are ontology IRIs (a version IRI stands for its ontology), so a merged export
+/// declaring an ontology and what it imports is no cycle, while an ontology importing itself is.
+fn find_import_cycle(
+    documents: &[&Document],
+    aliases: &HashMap<String, usize>,
+) -> Result<(), LoadError> {
+    let rdf_type = format!("{RDF}type");
+    let owl_ontology = format!("{OWL}Ontology");
+    let owl_imports = format!("{OWL}imports");
+    let owl_version = format!("{OWL}versionIRI");
+    let named = |triple: &Triple| -> Option<(String, String)> {
+        match (&triple.subject, &triple.object) {
+            (NamedOrBlankNode::NamedNode(s), Term::NamedNode(o)) => {
+                Some((s.as_str().to_owned(), o.as_str().to_owned()))
+            }
+            _ => None,
+        }
+    };
+    let mut canonical: HashMap<String, String> = HashMap::new();
+    let mut stated: Vec<(String, String, &str)> = Vec::new();
+    for document in documents {
+        for triple in &document.triples {
+            let predicate = triple.predicate.as_str();
+            let Some((subject, object)) = named(triple) else {
+                continue;
+            };
+            if predicate == rdf_type && object == owl_ontology {
+                canonical.entry(subject.clone()).or_insert(subject);
+            } else if predicate == owl_version {
+                canonical.entry(object).or_insert(subject);
+            } else if predicate == owl_imports {
+                stated.push((subject, object, document.source_name.as_str()));
+            }
+        }
+    }
+    for (iri, &index) in aliases {
+        if let Some(target) = documents.get(index).and_then(|d| d.ontology_iri.as_ref()) {
+            let target = canonical.get(target).unwrap_or(target).clone();
+            canonical.entry(iri.clone()).or_insert(target);
+        }
+    }
+    let canon = |iri: &String| canonical.get(iri).unwrap_or(iri).clone();
+    // Importer to imported, with the file stating the import; sorted so the report is stable.
+    let mut edges: BTreeMap<String, BTreeMap<String, &str>> = BTreeMap::new();
+    let mut roots: Vec<String> = Vec::new();
+    for (subject, object, file) in &stated {
+        let (from, to) = (canon(subject), canon(object));
+        if !canonical.contains_key(object) {
+            // Imported from nowhere loaded (a data file's import checked elsewhere): no edge.
+            continue;
+        }
+        roots.push(from.clone());
+        edges.entry(from).or_default().entry(to).or_insert(file);
+    }
+    let mut done: BTreeSet<String> = BTreeSet::new();
+    for root in &roots {
+        let mut path: Vec<String> = Vec::new();
+        if let Some(cycle) = cycle_from(root, &edges, &mut done, &mut path) {
+            let source_name = edges[&cycle[0]][&cycle[1]].to_owned();
+            return Err(LoadError::ImportCycle { source_name, cycle });
+        }
+    }
     Ok(())
+}
+
+/// Depth-first search from `node`; `path` holds the ontologies being visited.
+fn cycle_from(
+    node: &String,
+    edges: &BTreeMap<String, BTreeMap<String, &str>>,
+    done: &mut BTreeSet<String>,
+    path: &mut Vec<String>,
+) -> Option<Vec<String>> {
+    if let Some(start) = path.iter().position(|n| n == node) {
+        let mut cycle = path[start..].to_vec();
+        cycle.push(node.clone());
+        return Some(cycle);
+    }
+    if done.contains(node) {
+        return None;
+    }
+    path.push(node.clone());
+    for next in edges.get(node).into_iter().flat_map(BTreeMap::keys) {
+        if let Some(cycle) = cycle_from(next, edges, done, path) {
+            return Some(cycle);
+        }
+    }
+    path.pop();
+    done.insert(node.clone());
+    None
 }
 
 fn find_import(
@@ -590,5 +721,90 @@ mod tests {
                 .iter()
                 .any(|t| t.predicate.as_str().ends_with("subClassOf"))
         );
+    }
+
+    /// Write small ontologies `name` importing `imports` into a folder.
+    fn ontologies(folder: &Path, files: &[(&str, &[&str])]) {
+        for (name, imports) in files {
+            let mut text = format!(
+                "@prefix owl: <http://www.w3.org/2002/07/owl#> .\n<http://e.org/{name}> a owl:Ontology"
+            );
+            for import in *imports {
+                text.push_str(&format!(" ;\n    owl:imports <http://e.org/{import}>"));
+            }
+            text.push_str(" .\n");
+            std::fs::write(folder.join(format!("{name}.ttl")), text).unwrap();
+        }
+    }
+
+    #[test]
+    fn diamond_imports_are_no_cycle_and_load_each_file_once() {
+        let folder = tempfile::tempdir().unwrap();
+        ontologies(
+            folder.path(),
+            &[("a", &["b", "c"]), ("b", &["d"]), ("c", &["d"]), ("d", &[])],
+        );
+        let documents = load_with_imports(&[folder.path().join("a.ttl")]).unwrap();
+        let mut names: Vec<&str> = documents
+            .iter()
+            .map(|d| d.ontology_iri.as_deref().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                "http://e.org/a",
+                "http://e.org/b",
+                "http://e.org/c",
+                "http://e.org/d"
+            ]
+        );
+    }
+
+    #[test]
+    fn cycle_below_the_given_file_is_reported_where_it_starts() {
+        let folder = tempfile::tempdir().unwrap();
+        ontologies(
+            folder.path(),
+            &[("a", &["b"]), ("b", &["c"]), ("c", &["b"])],
+        );
+        let error = load_with_imports(&[folder.path().join("a.ttl")]).unwrap_err();
+        let LoadError::ImportCycle { source_name, cycle } = &error else {
+            panic!("{error}");
+        };
+        assert!(source_name.ends_with("b.ttl"), "{error}");
+        assert_eq!(
+            cycle,
+            &["http://e.org/b", "http://e.org/c", "http://e.org/b"]
+        );
+        assert_eq!(error.to_string().lines().count(), 1);
+    }
+
+    #[test]
+    fn merged_export_declaring_what_it_imports_is_no_cycle() {
+        let text = b"@prefix owl: <http://www.w3.org/2002/07/owl#> .
+<http://e.org/x> a owl:Ontology ; owl:imports <http://e.org/y> .
+<http://e.org/y> a owl:Ontology .
+";
+        let document = parse_document("merged.ttl", None, text).unwrap();
+        assert!(document.imports.is_empty());
+        check_import_cycles(&[&document]).unwrap();
+    }
+
+    #[test]
+    fn catalog_mapping_two_imports_to_one_file_reads_it_once() {
+        let folder = tempfile::tempdir().unwrap();
+        ontologies(folder.path(), &[("a", &["x", "y"]), ("b", &[])]);
+        std::fs::write(
+            folder.path().join("catalog-v001.xml"),
+            r#"<?xml version="1.0"?>
+<catalog xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">
+    <uri name="http://e.org/x" uri="b.ttl"/>
+    <uri name="http://e.org/y" uri="b.ttl"/>
+</catalog>"#,
+        )
+        .unwrap();
+        let documents = load_with_imports(&[folder.path().join("a.ttl")]).unwrap();
+        assert_eq!(documents.len(), 2);
     }
 }
