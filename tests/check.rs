@@ -167,3 +167,14 @@ fn knowledge_base_importing_itself_is_a_cycle() {
     ]);
     assert_bad_input(&run, &["self.ttl: owl:imports cycle"]);
 }
+
+/// pest draws the line and a caret under it on several lines; afford's error is one line.
+#[test]
+fn malformed_functional_syntax_is_one_line_with_position() {
+    let run = afford(&["check", &data("malformed.ofn")]);
+    assert_bad_input(
+        &run,
+        &["malformed.ofn:5:1: OWL functional syntax syntax error: expected ClassExpression"],
+    );
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+}

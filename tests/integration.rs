@@ -4,6 +4,8 @@ mod util;
 
 // `afford check` on the shipped ontology, and its bad inputs.
 mod check;
+// The document loader on mutated files: no panic, one-line errors.
+mod fuzz;
 // `afford query` and `afford export`.
 mod query;
 // `afford simulate`, `dataset` and `experiment` end to end.

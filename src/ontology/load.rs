@@ -2,6 +2,7 @@
 //! OWL/XML, told apart by content, with `owl:imports` resolved to local files only.
 
 use super::vocab::{OWL, RDF};
+use horned_owl::error::{HornedError, Location};
 use horned_owl::io::ResourceType;
 use horned_owl::model::{AnnotatedComponent, Build, RcStr};
 use horned_owl::ontology::component_mapped::ComponentMappedOntology;
@@ -246,7 +247,7 @@ fn parse_rdf(
             source_name: source_name.to_owned(),
             format: format.name(),
             position: None,
-            message: error.to_string(),
+            message: one_line(&error.to_string()),
         })?
         .without_named_graphs();
     let mut triples = Vec::new();
@@ -262,7 +263,7 @@ fn parse_rdf(
                     source_name: source_name.to_owned(),
                     format: format.name(),
                     position,
-                    message: error.to_string(),
+                    message: one_line(&error.to_string()),
                 });
             }
         }
@@ -276,11 +277,23 @@ fn owl_to_rdf_xml(
     format: SourceFormat,
     bytes: &[u8],
 ) -> Result<Vec<u8>, LoadError> {
-    let syntax = |message: String| LoadError::Syntax {
-        source_name: source_name.to_owned(),
-        format: format.name(),
-        position: None,
-        message,
+    let syntax = |error: HornedError| {
+        let (message, location) = match &error {
+            HornedError::ParserError(inner, location) => (inner.to_string(), Some(location)),
+            HornedError::ValidityError(message, location) => (message.clone(), Some(location)),
+            other => (other.to_string(), None),
+        };
+        let offset = match location {
+            Some(Location::BytePosition(at)) => Some(*at),
+            Some(Location::ByteSpan(span)) => Some(span.start),
+            _ => None,
+        };
+        LoadError::Syntax {
+            source_name: source_name.to_owned(),
+            format: format.name(),
+            position: offset.map(|offset| position_at(bytes, offset)),
+            message: one_line(&message),
+        }
     };
     let build: Build<RcStr> = Build::new_rc();
     let config = horned_owl::io::ParserConfiguration::new(&build);
@@ -288,20 +301,78 @@ fn owl_to_rdf_xml(
     let ontology: SetOntology<RcStr> = match format {
         SourceFormat::OwlFunctional => {
             horned_owl::io::ofn::reader::read(&mut reader, config)
-                .map_err(|e| syntax(e.to_string()))?
+                .map_err(syntax)?
                 .0
         }
         _ => {
             horned_owl::io::owx::reader::read(&mut reader, config)
-                .map_err(|e| syntax(e.to_string()))?
+                .map_err(syntax)?
                 .0
         }
     };
     let mapped: ComponentMappedOntology<RcStr, Rc<AnnotatedComponent<RcStr>>> =
         ontology.into_iter().collect();
-    let out = horned_owl::io::rdf::writer::write(Vec::new(), &mapped, None)
-        .map_err(|e| syntax(format!("cannot convert to RDF: {e}")))?;
+    let out = horned_owl::io::rdf::writer::write(Vec::new(), &mapped, None).map_err(|e| {
+        LoadError::Syntax {
+            source_name: source_name.to_owned(),
+            format: format.name(),
+            position: None,
+            message: one_line(&format!("cannot convert to RDF: {e}")),
+        }
+    })?;
     Ok(out)
+}
+
+/// The line and column of a byte offset (columns count characters).
+fn position_at(bytes: &[u8], offset: u64) -> Position {
+    let offset = usize::try_from(offset)
+        .unwrap_or(usize::MAX)
+        .min(bytes.len());
+    let before = &bytes[..offset];
+    let line_start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |newline| newline + 1);
+    Position {
+        line: before.iter().filter(|&&b| b == b'\n').count() as u64 + 1,
+        column: String::from_utf8_lossy(&before[line_start..])
+            .chars()
+            .count() as u64
+            + 1,
+    }
+}
+
+/// Longest parser message kept: some quote the offending text, which can be a whole file.
+const MESSAGE_LIMIT: usize = 300;
+
+/// A parser's message as one line: pest draws the line and a caret under it (its summary, after
+/// `= `, is kept), RDF/XML quotes text with its newlines, and control characters from the input
+/// must not reach a terminal.
+fn one_line(message: &str) -> String {
+    let summary = message
+        .lines()
+        .rev()
+        .find_map(|line| line.trim().strip_prefix("= "))
+        .filter(|_| message.contains('\n'))
+        .unwrap_or(message);
+    let mut text = String::new();
+    for word in summary.split_whitespace() {
+        if !text.is_empty() {
+            text.push(' ');
+        }
+        for c in word.chars() {
+            if c.is_control() {
+                text.extend(c.escape_default());
+            } else {
+                text.push(c);
+            }
+        }
+    }
+    if let Some((cut, _)) = text.char_indices().nth(MESSAGE_LIMIT) {
+        text.truncate(cut);
+        text.push_str("...");
+    }
+    text
 }
 
 /// The ontology IRI, version IRI and imports declared in a document.
@@ -598,7 +669,7 @@ fn find_import(
                 source_name: catalog_path.display().to_string(),
                 format: "XML catalog",
                 position: None,
-                message: e.to_string(),
+                message: one_line(&e.to_string()),
             })?;
         if let Some(target) = catalog.resolve(iri) {
             return read_file(&target).map(Some);
@@ -806,5 +877,18 @@ mod tests {
         .unwrap();
         let documents = load_with_imports(&[folder.path().join("a.ttl")]).unwrap();
         assert_eq!(documents.len(), 2);
+    }
+
+    #[test]
+    fn parser_messages_become_one_line_without_control_characters() {
+        let text = b"<?xml version=\"1.0\"?>
+<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\">
+some
+text\x1b[31m
+</rdf:RDF>";
+        let message = parse_document("t.rdf", None, text).unwrap_err().to_string();
+        assert!(!message.contains(['\n', '\x1b']), "{message:?}");
+        assert!(message.contains("some text\\u{1b}[31m"), "{message:?}");
+        assert_eq!(one_line(&"x".repeat(1000)).len(), MESSAGE_LIMIT + 3);
     }
 }
