@@ -61,6 +61,26 @@ fn simulate_unknown_object_suggests_nearest() {
 }
 
 #[test]
+fn simulate_unknown_force_suggests_nearest() {
+    let run = afford(&[
+        "simulate",
+        "--object",
+        "coke-small",
+        "--region",
+        "top",
+        "--force",
+        "larg",
+    ]);
+    assert_bad_input(
+        &run,
+        &[
+            "unknown force 'larg': expected one of none, small, medium, large",
+            "did you mean 'large'",
+        ],
+    );
+}
+
+#[test]
 fn dataset_csv_has_the_design_columns_and_144_rows() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("dataset.csv");
