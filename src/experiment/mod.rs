@@ -4,6 +4,7 @@
 //! the knowledge base at once; the learning curve is the mean attempts at each position.
 
 pub mod curve;
+pub mod world;
 
 use crate::catalogue::Catalogue;
 use crate::domain::{Grasp, Outcome};
@@ -17,6 +18,7 @@ use rand::prelude::*;
 use rand::rngs::StdRng;
 use rayon::prelude::*;
 use std::collections::HashSet;
+pub use world::{EpisodeBank, World};
 
 /// The outcome of every grasp on every object, as the simulator gave it (nominal world).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -28,11 +30,6 @@ pub struct OutcomeTable {
 }
 
 impl OutcomeTable {
-    /// The outcome of a grasp on an object.
-    pub fn outcome(&self, object: usize, grasp: Grasp) -> Outcome {
-        self.outcomes[object][grasp.index()]
-    }
-
     /// The successful grasps of each object.
     pub fn successes(&self) -> Vec<Vec<Grasp>> {
         self.outcomes
@@ -130,7 +127,7 @@ impl TrialRunner<'_> {
     pub fn run(
         &mut self,
         perceived: &[Perceived],
-        world: &OutcomeTable,
+        world: &dyn World,
         order: &[usize],
         cap: usize,
         rng: &mut StdRng,
@@ -159,7 +156,7 @@ impl TrialRunner<'_> {
                     tried: &tried,
                 };
                 let choice = self.policy.choose(&situation, rng)?;
-                let outcome = world.outcome(index, choice.grasp);
+                let outcome = world.outcome(index, choice.grasp, rng);
                 self.writer.record(
                     &self.store,
                     &object.shape,
@@ -204,7 +201,7 @@ pub fn perceive_catalogue(catalogue: &Catalogue) -> Result<Vec<Perceived>, Error
 pub fn run_experiment<'a, F>(
     config: &ExperimentConfig,
     perceived: &[Perceived],
-    world: &OutcomeTable,
+    world: &dyn World,
     make_runner: F,
     progress: &(dyn Fn() + Sync),
 ) -> Result<ExperimentResult, Error>
