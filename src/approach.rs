@@ -7,6 +7,7 @@ use crate::ontology::load::Document;
 use crate::policy::Policy;
 use crate::policy::baseline::{OraclePolicy, RandomPolicy};
 use crate::policy::ontology::OntologyPolicy;
+use crate::policy::thompson::ThompsonPolicy;
 use crate::policy::voting::{Terms, Ties, VotingPolicy};
 use crate::rules::RuleSet;
 use crate::store::queries::QuerySource;
@@ -23,6 +24,8 @@ pub enum Approach {
     Random,
     /// Always a successful grasp.
     Oracle,
+    /// Thompson sampling over Beta posteriors pooled across shape and size.
+    Thompson,
 }
 
 impl Approach {
@@ -33,6 +36,7 @@ impl Approach {
             Approach::Voting => "voting",
             Approach::Random => "random",
             Approach::Oracle => "oracle",
+            Approach::Thompson => "thompson",
         }
     }
 }
@@ -92,6 +96,7 @@ impl RunnerFactory<'_> {
             Approach::Oracle => Box::new(OraclePolicy {
                 successes: self.world.successes(),
             }),
+            Approach::Thompson => Box::new(ThompsonPolicy::new(self.queries)?),
         })
     }
 

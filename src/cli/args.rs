@@ -107,6 +107,8 @@ pub enum Command {
         literal: bool,
         #[command(flatten)]
         voting: VotingArgs,
+        #[command(flatten)]
+        noise: NoiseArgs,
         /// Write the curve as CSV.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
@@ -194,6 +196,18 @@ pub struct WorldArgs {
     pub friction_noise: f64,
 }
 
+/// The uncertain world of `experiment`.
+#[derive(Debug, Clone, Args)]
+pub struct NoiseArgs {
+    /// Noise level of the world: 0 nominal; 1, 2, 3 perturb each attempt's object by L × (5 mm,
+    /// 5°, 10 % friction), seeded from --seed.
+    #[arg(long, value_name = "LEVEL", default_value = "0")]
+    pub noise: String,
+    /// Noisy episodes simulated per object and grasp (with --noise); an attempt draws one.
+    #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES)]
+    pub episodes: usize,
+}
+
 /// The protocol's figures: trials, seed and attempt cap.
 #[derive(Debug, Clone, Args)]
 pub struct ProtocolArgs {
@@ -233,6 +247,8 @@ pub enum ApproachArg {
     Random,
     /// Always a successful grasp (the floor).
     Oracle,
+    /// Thompson sampling over Beta posteriors pooled across shape and size.
+    Thompson,
 }
 
 /// Output formats of `explain`.

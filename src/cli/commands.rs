@@ -1,12 +1,13 @@
 //! The simulation and experiment commands.
 
-use super::args::{ApproachArg, Inputs, VotingArgs, WorldArgs};
+use super::args::{ApproachArg, Inputs, NoiseArgs, VotingArgs, WorldArgs};
 use super::{options, print};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
 use afford::dataset::Dataset;
 use afford::domain::{Force, Grasp, Region};
 use afford::error::write_atomically;
+use afford::experiment::world::{self as worlds, EpisodeBank, World};
 use afford::experiment::{self, ExperimentConfig, OutcomeTable, TrialRunner};
 use afford::knowledge::knowledge_base_header;
 use afford::policy::voting::{Terms, Ties};
@@ -145,8 +146,19 @@ pub struct ExperimentArgs {
     pub threads: Option<usize>,
     pub literal: bool,
     pub voting: VotingArgs,
+    pub noise: NoiseArgs,
     pub out: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
+}
+
+fn approach_of(arg: ApproachArg) -> Approach {
+    match arg {
+        ApproachArg::Ontology => Approach::Ontology,
+        ApproachArg::Voting => Approach::Voting,
+        ApproachArg::Random => Approach::Random,
+        ApproachArg::Oracle => Approach::Oracle,
+        ApproachArg::Thompson => Approach::Thompson,
+    }
 }
 
 fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, Error> {
@@ -241,6 +253,12 @@ pub fn explain(
         local_name(object_view.size.as_str()),
     );
     let (text, value) = match approach {
+        ApproachArg::Random | ApproachArg::Oracle | ApproachArg::Thompson => {
+            return Err(Error::Invalid(format!(
+                "explain --approach: expected ontology or voting, got {}",
+                approach_of(approach).name()
+            )));
+        }
         ApproachArg::Voting => {
             let options = policy_options(false, voting)?;
             let policy = VotingPolicy::new(
@@ -365,9 +383,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             "experiment: --trials and --cap must be at least 1".to_owned(),
         ));
     }
+    let level = worlds::parse_noise_level(&args.noise.noise)?;
+    let noise = worlds::noise_level(level)?;
     let session = Session::open(&options(inputs, &[]))?;
     let perceived = experiment::perceive_catalogue(&session.catalogue)?;
-    let world = world_table(&session, &EpisodeConfig::default())?;
     let options = policy_options(args.literal, &args.voting)?;
     let config = ExperimentConfig {
         trials: args.trials,
@@ -378,14 +397,39 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
+    let world = pool.install(|| world_table(&session, &EpisodeConfig::default()))?;
+    // Level 0 reads the nominal table, which draws nothing from the trials' RNGs.
+    let bank = if level == 0 {
+        None
+    } else {
+        let started = std::time::Instant::now();
+        let bank = pool.install(|| {
+            EpisodeBank::simulate(
+                &session.catalogue,
+                &EpisodeConfig::default(),
+                noise,
+                args.seed,
+                args.noise.episodes,
+            )
+        })?;
+        eprintln!(
+            "afford: noise {level}: {} episodes simulated in {:.2} s",
+            bank.outcomes.len() * 16 * bank.episodes,
+            started.elapsed().as_secs_f64()
+        );
+        Some(bank)
+    };
+    let attempts: &dyn World = match &bank {
+        Some(bank) => bank,
+        None => &world,
+    };
+    let world_note = match &bank {
+        Some(bank) => format!(" · noise {level} ({} episodes per grasp)", bank.episodes),
+        None => String::new(),
+    };
     let mut curves = Vec::new();
     for approach_arg in &args.approaches {
-        let approach = match approach_arg {
-            ApproachArg::Ontology => Approach::Ontology,
-            ApproachArg::Voting => Approach::Voting,
-            ApproachArg::Random => Approach::Random,
-            ApproachArg::Oracle => Approach::Oracle,
-        };
+        let approach = approach_of(*approach_arg);
         let factory = RunnerFactory {
             documents: &session.documents,
             queries: &session.queries,
@@ -396,14 +440,14 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         let bar = progress_bar(args.trials, approach.name());
         let started = std::time::Instant::now();
         let result = pool.install(|| {
-            experiment::run_experiment(&config, &perceived, &world, || factory.runner(), &|| {
+            experiment::run_experiment(&config, &perceived, attempts, || factory.runner(), &|| {
                 bar.inc(1)
             })
         })?;
         bar.finish_and_clear();
         let elapsed = started.elapsed();
         let mut out = format!(
-            "approach {} · {} trials · seed {} · cap {}\n",
+            "approach {} · {} trials · seed {} · cap {}{world_note}\n",
             result.policy, args.trials, args.seed, args.cap
         );
         out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
@@ -432,12 +476,12 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
     }
     if let Some(path) = &args.save_kb {
         // Replay the first trial of the first approach into a fresh store: one whole trial.
-        let approach = match args.approaches.first() {
-            Some(ApproachArg::Voting) => Approach::Voting,
-            Some(ApproachArg::Random) => Approach::Random,
-            Some(ApproachArg::Oracle) => Approach::Oracle,
-            _ => Approach::Ontology,
-        };
+        let approach = approach_of(
+            args.approaches
+                .first()
+                .copied()
+                .unwrap_or(ApproachArg::Ontology),
+        );
         let factory = RunnerFactory {
             documents: &session.documents,
             queries: &session.queries,
@@ -448,7 +492,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         let mut runner: TrialRunner = factory.runner()?;
         let mut rng = StdRng::seed_from_u64(experiment::trial_seed(args.seed, 0));
         let order = experiment::orders(perceived.len(), 1, args.seed).remove(0);
-        runner.run(&perceived, &world, &order, args.cap, &mut rng)?;
+        runner.run(&perceived, attempts, &order, args.cap, &mut rng)?;
         save_knowledge(&runner.store, path)?;
     }
     Ok(())

@@ -44,6 +44,19 @@ pub fn noise_level(level: u8) -> Result<Noise, Error> {
     })
 }
 
+/// A `--noise` argument: a level from 0 to [`MAX_NOISE_LEVEL`].
+pub fn parse_noise_level(text: &str) -> Result<u8, Error> {
+    text.trim()
+        .parse::<u8>()
+        .ok()
+        .filter(|level| *level <= MAX_NOISE_LEVEL)
+        .ok_or_else(|| {
+            Error::Invalid(format!(
+                "--noise {text}: expected a level from 0 (nominal) to {MAX_NOISE_LEVEL}"
+            ))
+        })
+}
+
 /// Noisy episodes simulated per object and grasp unless told otherwise.
 pub const DEFAULT_EPISODES: usize = 8;
 

@@ -4,6 +4,7 @@
 
 pub mod baseline;
 pub mod ontology;
+pub mod thompson;
 pub mod voting;
 
 use crate::domain::{Force, Grasp, Region};

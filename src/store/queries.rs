@@ -25,6 +25,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "examples/successful_grasps_by_object_type.rq",
     "policy/ontology_evidence.rq",
     "voting/votes.rq",
+    "thompson/evidence.rq",
     "rules/10_object_type_index.ru",
     "rules/20_object_type_membership.ru",
     "rules/30_inverse_properties.ru",
