@@ -322,3 +322,114 @@ fn explain_shows_the_ontology_chain_and_the_votes() {
     assert_eq!(value["approach"], "voting");
     assert_eq!(value["votes"].as_array().unwrap().len(), 16);
 }
+
+/// Thompson sampling in the nominal world, seed 1, 6 trials, cap 16: the figures this build
+/// produces. The 2 l bottle is capped in every trial, as for every approach.
+#[test]
+fn thompson_curve_with_fixed_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("thompson.csv");
+    let run = afford(&[
+        "experiment",
+        "--approach",
+        "thompson",
+        "--trials",
+        "6",
+        "--seed",
+        "1",
+        "--cap",
+        "16",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("approach thompson"), "{}", run.stdout);
+    assert!(run.stdout.contains("cap_hits 6"), "{}", run.stdout);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text,
+        "position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n\
+         1,1.6667,0.8403,2.4931,6,0,thompson\n\
+         2,4.0000,-0.7474,8.7474,6,1,thompson\n\
+         3,1.5000,0.8305,2.1695,6,0,thompson\n\
+         4,4.3333,-0.2957,8.9623,6,1,thompson\n\
+         5,6.0000,-0.1981,12.1981,6,2,thompson\n\
+         6,3.8333,-0.9788,8.6454,6,1,thompson\n\
+         7,1.6667,1.0133,2.3200,6,0,thompson\n\
+         8,1.1667,0.8400,1.4933,6,0,thompson\n\
+         9,3.6667,-1.1786,8.5119,6,1,thompson\n"
+    );
+}
+
+/// Thompson sampling in the noisy world of level 1, seed 2, 4 trials, cap 16, 2 episodes per
+/// grasp to keep the bank quick: the figures this build produces (one thread gives the same; the
+/// bank's independence of threads is a unit test).
+#[test]
+fn thompson_in_a_noisy_world_with_fixed_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("noisy.csv");
+    let run = afford(&[
+        "experiment",
+        "--approach",
+        "thompson",
+        "--noise",
+        "1",
+        "--episodes",
+        "2",
+        "--trials",
+        "4",
+        "--seed",
+        "2",
+        "--cap",
+        "16",
+        "--threads",
+        "2",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(
+        run.stdout.contains("noise 1 (2 episodes per grasp)"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stderr.contains("288 episodes simulated"),
+        "{}",
+        run.stderr
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text,
+        "position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n\
+         1,1.2500,0.7600,1.7400,4,0,thompson\n\
+         2,1.7500,0.8117,2.6883,4,0,thompson\n\
+         3,1.7500,0.8117,2.6883,4,0,thompson\n\
+         4,6.0000,-0.9296,12.9296,4,1,thompson\n\
+         5,2.0000,1.1998,2.8002,4,0,thompson\n\
+         6,1.2500,0.7600,1.7400,4,0,thompson\n\
+         7,2.0000,0.0400,3.9600,4,0,thompson\n\
+         8,8.7500,0.5361,16.9639,4,2,thompson\n\
+         9,5.0000,-2.2015,12.2015,4,1,thompson\n"
+    );
+}
+
+#[test]
+fn noise_level_out_of_range_is_bad_input() {
+    for level in ["7", "one"] {
+        let run = afford(&[
+            "experiment",
+            "--approach",
+            "thompson",
+            "--noise",
+            level,
+            "--trials",
+            "1",
+        ]);
+        assert_bad_input(
+            &run,
+            &[&format!("--noise {level}"), "expected a level from 0"],
+        );
+        assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    }
+}
