@@ -324,7 +324,7 @@ fn explain_shows_the_ontology_chain_and_the_votes() {
 }
 
 /// Thompson sampling in the nominal world, seed 1, 6 trials, cap 16: the figures this build
-/// produces. The 2 l bottle is capped in every trial, as for every approach.
+/// produces. No visit is capped: every lab object has a grasp that lifts it.
 #[test]
 fn thompson_curve_with_fixed_seed() {
     let dir = tempfile::tempdir().unwrap();
@@ -344,20 +344,20 @@ fn thompson_curve_with_fixed_seed() {
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(run.stdout.contains("approach thompson"), "{}", run.stdout);
-    assert!(run.stdout.contains("cap_hits 6"), "{}", run.stdout);
+    assert!(run.stdout.contains("cap_hits 0"), "{}", run.stdout);
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(
         text,
         "position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n\
          1,1.6667,0.8403,2.4931,6,0,thompson\n\
-         2,4.0000,-0.7474,8.7474,6,1,thompson\n\
+         2,1.8333,1.0466,2.6201,6,0,thompson\n\
          3,1.5000,0.8305,2.1695,6,0,thompson\n\
-         4,4.3333,-0.2957,8.9623,6,1,thompson\n\
-         5,6.0000,-0.1981,12.1981,6,2,thompson\n\
-         6,3.8333,-0.9788,8.6454,6,1,thompson\n\
-         7,1.6667,1.0133,2.3200,6,0,thompson\n\
-         8,1.1667,0.8400,1.4933,6,0,thompson\n\
-         9,3.6667,-1.1786,8.5119,6,1,thompson\n"
+         4,2.3333,1.6800,2.9867,6,0,thompson\n\
+         5,1.3333,0.6800,1.9867,6,0,thompson\n\
+         6,1.0000,1.0000,1.0000,6,0,thompson\n\
+         7,1.3333,0.6800,1.9867,6,0,thompson\n\
+         8,1.3333,0.9201,1.7465,6,0,thompson\n\
+         9,1.8333,1.2310,2.4357,6,0,thompson\n"
     );
 }
 
@@ -405,12 +405,12 @@ fn thompson_in_a_noisy_world_with_fixed_seed() {
          1,1.2500,0.7600,1.7400,4,0,thompson\n\
          2,1.7500,0.8117,2.6883,4,0,thompson\n\
          3,1.7500,0.8117,2.6883,4,0,thompson\n\
-         4,6.0000,-0.9296,12.9296,4,1,thompson\n\
-         5,2.0000,1.1998,2.8002,4,0,thompson\n\
-         6,1.2500,0.7600,1.7400,4,0,thompson\n\
+         4,2.2500,-0.2000,4.7000,4,0,thompson\n\
+         5,2.2500,1.7600,2.7400,4,0,thompson\n\
+         6,1.5000,0.9342,2.0658,4,0,thompson\n\
          7,2.0000,0.0400,3.9600,4,0,thompson\n\
-         8,8.7500,0.5361,16.9639,4,2,thompson\n\
-         9,5.0000,-2.2015,12.2015,4,1,thompson\n"
+         8,2.0000,1.1998,2.8002,4,0,thompson\n\
+         9,1.5000,0.9342,2.0658,4,0,thompson\n"
     );
 }
 
