@@ -8,6 +8,7 @@ use crate::policy::Policy;
 use crate::policy::baseline::{OraclePolicy, RandomPolicy};
 use crate::policy::hybrid::HybridPolicy;
 use crate::policy::ontology::OntologyPolicy;
+use crate::policy::thompson::ThompsonPolicy;
 use crate::policy::voting::{Terms, Ties, VotingPolicy};
 use crate::rules::RuleSet;
 use crate::store::queries::QuerySource;
@@ -26,6 +27,8 @@ pub enum Approach {
     Oracle,
     /// Rules while evidence is thin, votes once it is not, with failure diagnosis (Section IV).
     Hybrid,
+    /// Thompson sampling over Beta posteriors pooled across shape and size.
+    Thompson,
 }
 
 impl Approach {
@@ -37,6 +40,7 @@ impl Approach {
             Approach::Random => "random",
             Approach::Oracle => "oracle",
             Approach::Hybrid => "hybrid",
+            Approach::Thompson => "thompson",
         }
     }
 }
@@ -107,6 +111,7 @@ impl RunnerFactory<'_> {
             Approach::Oracle => Box::new(OraclePolicy {
                 successes: self.world.successes(),
             }),
+            Approach::Thompson => Box::new(ThompsonPolicy::new(self.queries)?),
         })
     }
 

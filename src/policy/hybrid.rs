@@ -26,9 +26,10 @@ use rand::rngs::StdRng;
 use std::collections::BTreeSet;
 
 /// Attempts on related object types from which the hybrid trusts V over the rules, by default.
-/// Chosen by `afford figures` (the hybrid's switch sweep): the nominal lab's curve is flat from
-/// here on.
-pub const DEFAULT_SWITCH: usize = 4;
+/// Measured on the nominal lab (300 trials, seed 1, mean attempts over positions 2-9): switch 0
+/// 1.057, 2 1.058, 4 1.063, 8 1.087, never 1.087; `afford figures` repeats the sweep. In this
+/// world V generalises better than the cascade, so the rules only decide the very first guesses.
+pub const DEFAULT_SWITCH: usize = 2;
 
 /// What the diagnosis says about an object type.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -269,7 +270,7 @@ mod tests {
     }
 
     fn policy() -> HybridPolicy {
-        HybridPolicy::new(&QuerySource::embedded(), DEFAULT_SWITCH, true).unwrap()
+        HybridPolicy::new(&QuerySource::embedded(), 4, true).unwrap()
     }
 
     #[test]

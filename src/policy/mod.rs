@@ -5,6 +5,7 @@
 pub mod baseline;
 pub mod hybrid;
 pub mod ontology;
+pub mod thompson;
 pub mod voting;
 
 use crate::domain::{Force, Grasp, Region};

@@ -26,6 +26,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "policy/ontology_evidence.rq",
     "policy/diagnosis.rq",
     "voting/votes.rq",
+    "thompson/evidence.rq",
     "rules/10_object_type_index.ru",
     "rules/20_object_type_membership.ru",
     "rules/30_inverse_properties.ru",
