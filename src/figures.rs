@@ -1,14 +1,17 @@
 //! `afford figures`: the paper's Fig. 4 (a-c) and Fig. 7 regenerated from the protocol, with the
-//! variants the paper leaves open (tie rule, repeats), each as SVG, PNG and CSV, and report.md
-//! setting our figures beside the paper's statements.
+//! variants the paper leaves open (tie rule, repeats), and beyond the paper every approach in the
+//! nominal world, the hybrid's switch, and every approach against noise; each as SVG, PNG and CSV,
+//! and report.md setting our figures beside the paper's statements.
 
 use crate::approach::{Approach, PolicyOptions, RunnerFactory};
 use crate::error::{Error, write_atomically};
 use crate::experiment::curve::Curve;
-use crate::experiment::{self, ExperimentConfig, OutcomeTable};
+use crate::experiment::world::{EpisodeBank, World, noise_level};
+use crate::experiment::{self, ExperimentConfig, OutcomeTable, TrialRecord};
 use crate::policy::voting::{Terms, Ties};
-use crate::report::{self, Series};
+use crate::report::{self, Series, XAxis};
 use crate::session::Session;
+use crate::simulation::EpisodeConfig;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -23,11 +26,13 @@ pub struct CurveSpec {
     pub options: PolicyOptions,
     /// Trials.
     pub trials: usize,
+    /// The world's noise level (0: nominal).
+    pub noise: u8,
 }
 
 impl CurveSpec {
     fn key(&self) -> String {
-        format!(
+        let mut key = format!(
             "{}-{}-{}-{}-{}-{}",
             self.approach.name(),
             self.options.terms,
@@ -35,7 +40,25 @@ impl CurveSpec {
             self.options.no_repeat,
             self.options.literal,
             self.trials
-        )
+        );
+        if self.approach == Approach::Hybrid {
+            let switch = match self.options.switch {
+                usize::MAX => "rules".to_owned(),
+                n => n.to_string(),
+            };
+            key += &format!("-switch{switch}-{}", self.options.diagnosis);
+        }
+        if self.noise > 0 {
+            key += &format!("-noise{}", self.noise);
+        }
+        key
+    }
+
+    fn at_noise(&self, noise: u8) -> CurveSpec {
+        CurveSpec {
+            noise,
+            ..self.clone()
+        }
     }
 
     fn file_stem(&self) -> String {
@@ -54,6 +77,60 @@ pub struct Figure {
     pub paper: String,
     /// Curves.
     pub curves: Vec<CurveSpec>,
+    /// When set, each curve is run at each of these noise levels and the chart shows the mean
+    /// attempts over positions 2-9 against the level.
+    pub noise_levels: Option<Vec<u8>>,
+}
+
+/// The mean attempts over positions 2-9 of a set of trials (each trial's mean over those
+/// positions, averaged), with its 95% confidence interval (normal approximation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Mean.
+    pub mean: f64,
+    /// Lower end of the interval.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+}
+
+impl Summary {
+    /// Over positions 2-9 (or as many as the trials have, from 2).
+    pub fn of(trials: &[TrialRecord]) -> Summary {
+        let per_trial: Vec<f64> = trials
+            .iter()
+            .filter(|t| t.attempts.len() >= 2)
+            .map(|t| {
+                let window = &t.attempts[1..t.attempts.len().min(9)];
+                window.iter().sum::<usize>() as f64 / window.len() as f64
+            })
+            .collect();
+        let n = per_trial.len() as f64;
+        if per_trial.is_empty() {
+            return Summary {
+                mean: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            };
+        }
+        let mean = per_trial.iter().sum::<f64>() / n;
+        let variance = if per_trial.len() > 1 {
+            per_trial.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
+        } else {
+            0.0
+        };
+        let half = 1.96 * (variance / n).sqrt();
+        Summary {
+            mean,
+            low: mean - half,
+            high: mean + half,
+        }
+    }
+
+    /// Whether the two intervals overlap.
+    pub fn overlaps(&self, other: &Summary) -> bool {
+        self.low <= other.high && other.low <= self.high
+    }
 }
 
 fn voting(terms: &str, trials: usize) -> CurveSpec {
@@ -66,6 +143,7 @@ fn voting(terms: &str, trials: usize) -> CurveSpec {
             ..PolicyOptions::default()
         },
         trials,
+        noise: 0,
     }
 }
 
@@ -75,6 +153,7 @@ fn other(label: &str, approach: Approach, options: PolicyOptions, trials: usize)
         approach,
         options,
         trials,
+        noise: 0,
     }
 }
 
@@ -92,12 +171,14 @@ pub fn plan(trials: usize) -> Vec<Figure> {
                 voting("G+Sz", trials),
                 voting("G+ShSz", trials),
             ],
+            noise_levels: None,
         },
         Figure {
             name: "fig4b".into(),
             title: format!("Fig. 4(b): voting, specific terms only ({trials} trials)"),
             paper: "O2: too specific a selection needs complete data before a successful grasp is found.".into(),
             curves: vec![voting("Sh", trials), voting("Sz", trials), voting("ShSz", trials)],
+            noise_levels: None,
         },
         Figure {
             name: "fig4c".into(),
@@ -108,6 +189,7 @@ pub fn plan(trials: usize) -> Vec<Figure> {
                 more.label = format!("G+Sh+Sz+ShSz, {} trials", trials * 10);
                 more
             }],
+            noise_levels: None,
         },
         Figure {
             name: "fig7".into(),
@@ -121,6 +203,7 @@ pub fn plan(trials: usize) -> Vec<Figure> {
                     v
                 },
             ],
+            noise_levels: None,
         },
         Figure {
             name: "variants".into(),
@@ -154,8 +237,200 @@ pub fn plan(trials: usize) -> Vec<Figure> {
                 other("random", Approach::Random, PolicyOptions::default(), trials),
                 other("oracle", Approach::Oracle, PolicyOptions::default(), trials),
             ],
+            noise_levels: None,
+        },
+        Figure {
+            name: "approaches".into(),
+            title: format!("Every approach, nominal world ({trials} trials)"),
+            paper: "Beyond the paper (Section IV): rules and probability combined, with failure diagnosis, against both approaches, a bandit and the baselines.".into(),
+            curves: approaches(trials),
+            noise_levels: None,
+        },
+        Figure {
+            name: "hybrid".into(),
+            title: format!("The hybrid's switch and its diagnosis ({trials} trials)"),
+            paper: "Beyond the paper: rules while evidence is thin, V once it is not; the switch is the number of attempts on related object types.".into(),
+            curves: vec![
+                hybrid("hybrid, switch 0 (V at once)", 0, true, trials),
+                hybrid("hybrid, switch 2 (default)", 2, true, trials),
+                hybrid("hybrid, switch 4", 4, true, trials),
+                hybrid("hybrid, switch 8", 8, true, trials),
+                hybrid("hybrid, rules only", usize::MAX, true, trials),
+                hybrid("hybrid, switch 2, no diagnosis", 2, false, trials),
+            ],
+            noise_levels: None,
+        },
+        Figure {
+            name: "noise2".into(),
+            title: format!("Every approach, noise level 2 ({trials} trials)"),
+            paper: "Beyond the paper: outcomes from noisy episodes (object pose and friction), level 2 of 3.".into(),
+            curves: approaches(trials)
+                .into_iter()
+                .filter(|c| c.approach != Approach::Oracle)
+                .map(|c| c.at_noise(2))
+                .collect(),
+            noise_levels: None,
+        },
+        Figure {
+            name: "noise".into(),
+            title: format!("Mean attempts, positions 2-9, against noise ({trials} trials)"),
+            paper: "Beyond the paper: each approach as the world grows uncertain.".into(),
+            curves: approaches(trials)
+                .into_iter()
+                .filter(|c| c.approach != Approach::Oracle)
+                .collect(),
+            noise_levels: Some(vec![0, 1, 2, 3]),
         },
     ]
+}
+
+fn hybrid(label: &str, switch: usize, diagnosis: bool, trials: usize) -> CurveSpec {
+    other(
+        label,
+        Approach::Hybrid,
+        PolicyOptions {
+            switch,
+            diagnosis,
+            ..PolicyOptions::default()
+        },
+        trials,
+    )
+}
+
+/// Every approach with its default options.
+fn approaches(trials: usize) -> Vec<CurveSpec> {
+    vec![
+        other(
+            "ontology",
+            Approach::Ontology,
+            PolicyOptions::default(),
+            trials,
+        ),
+        other(
+            "voting G+Sh+Sz+ShSz",
+            Approach::Voting,
+            PolicyOptions::default(),
+            trials,
+        ),
+        hybrid(
+            "hybrid",
+            crate::policy::hybrid::DEFAULT_SWITCH,
+            true,
+            trials,
+        ),
+        other(
+            "thompson",
+            Approach::Thompson,
+            PolicyOptions::default(),
+            trials,
+        ),
+        other("random", Approach::Random, PolicyOptions::default(), trials),
+        other("oracle", Approach::Oracle, PolicyOptions::default(), trials),
+    ]
+}
+
+/// The trials every figure of `plan` runs (for a progress bar).
+pub fn total_trials(plan: &[Figure]) -> usize {
+    plan.iter()
+        .map(|f| {
+            let levels = f.noise_levels.as_ref().map_or(1, Vec::len);
+            f.curves.iter().map(|c| c.trials).sum::<usize>() * levels
+        })
+        .sum()
+}
+
+/// How every curve of a run is made.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// Master seed (also the episode banks').
+    pub seed: u64,
+    /// Attempt cap.
+    pub cap: usize,
+    /// Noisy episodes per object and grasp in a noisy world.
+    pub episodes: usize,
+}
+
+/// What one curve's run gave.
+struct Run {
+    curve: Curve,
+    summary: Summary,
+    seconds: f64,
+}
+
+/// What every curve's run shares.
+struct Context<'a> {
+    session: &'a Session,
+    world: &'a OutcomeTable,
+    perceived: &'a [crate::policy::Perceived],
+    seed: u64,
+    cap: usize,
+    episodes: usize,
+    out_dir: &'a Path,
+    progress: &'a (dyn Fn(usize) + Sync),
+}
+
+impl Context<'_> {
+    /// Run a curve unless it ran already (building its world's episode bank the first time a
+    /// noise level is met); its key in `done`.
+    fn run(
+        &self,
+        spec: &CurveSpec,
+        done: &mut HashMap<String, Run>,
+        banks: &mut HashMap<u8, EpisodeBank>,
+    ) -> Result<String, Error> {
+        let key = spec.key();
+        if done.contains_key(&key) {
+            return Ok(key);
+        }
+        if spec.noise > 0 && !banks.contains_key(&spec.noise) {
+            let bank = EpisodeBank::simulate(
+                &self.session.catalogue,
+                &EpisodeConfig::default(),
+                noise_level(spec.noise)?,
+                self.seed,
+                self.episodes,
+            )?;
+            banks.insert(spec.noise, bank);
+        }
+        let attempts: &dyn World = match banks.get(&spec.noise) {
+            Some(bank) if spec.noise > 0 => bank,
+            _ => self.world,
+        };
+        let factory = RunnerFactory {
+            documents: &self.session.documents,
+            queries: &self.session.queries,
+            world: self.world,
+            approach: spec.approach,
+            options: spec.options.clone(),
+        };
+        let config = ExperimentConfig {
+            trials: spec.trials,
+            seed: self.seed,
+            cap: self.cap,
+        };
+        let started = std::time::Instant::now();
+        let result = experiment::run_experiment(
+            &config,
+            self.perceived,
+            attempts,
+            || factory.runner(),
+            &|| (self.progress)(1),
+        )?;
+        let seconds = started.elapsed().as_secs_f64();
+        write_atomically(
+            &self.out_dir.join(format!("{}.csv", spec.file_stem())),
+            result.curve.to_csv().as_bytes(),
+        )?;
+        done.insert(
+            key.clone(),
+            Run {
+                summary: Summary::of(&result.trials),
+                curve: result.curve,
+                seconds,
+            },
+        );
+        Ok(key)
+    }
 }
 
 /// Run every figure's curves (each distinct curve once), write the files, return report.md.
@@ -163,63 +438,87 @@ pub fn run(
     session: &Session,
     world: &OutcomeTable,
     plan: &[Figure],
-    seed: u64,
-    cap: usize,
+    settings: &Settings,
     out_dir: &Path,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<String, Error> {
+    let Settings {
+        seed,
+        cap,
+        episodes,
+    } = *settings;
     let perceived = experiment::perceive_catalogue(&session.catalogue)?;
-    let mut done: HashMap<String, (Curve, f64)> = HashMap::new();
+    let mut done: HashMap<String, Run> = HashMap::new();
+    let mut banks: HashMap<u8, EpisodeBank> = HashMap::new();
     let mut report = String::from("# afford: the paper's figures regenerated\n\n");
     report += &format!(
         "Each curve: the mean attempts until success at each object position, with its 95% \
          confidence interval, seed {seed}, attempt cap {cap} (a capped visit counts as the cap), \
-         on the nominal simulated world of the shipped catalogue. Regenerate with \
-         `afford figures --trials N --seed {seed}`.\n\n"
+         on the simulated world of the shipped catalogue: nominal unless a noise level is named \
+         (level L: object position off by L × 5 mm, yaw by L × 5°, friction by L × 10 %, as \
+         standard deviations; {episodes} noisy episodes per object and grasp, one drawn \
+         per attempt). \"Mean 2-9\" averages each trial's attempts over positions 2-9, with the \
+         95% interval over trials. Regenerate with `afford figures --trials N --seed {seed}`.\n\n"
     );
+    let context = Context {
+        session,
+        world,
+        perceived: &perceived,
+        seed,
+        cap,
+        episodes,
+        out_dir,
+        progress,
+    };
     for figure in plan {
         let mut series = Vec::new();
-        for spec in &figure.curves {
-            let key = spec.key();
-            if !done.contains_key(&key) {
-                let factory = RunnerFactory {
-                    documents: &session.documents,
-                    queries: &session.queries,
-                    world,
-                    approach: spec.approach,
-                    options: spec.options.clone(),
-                };
-                let config = ExperimentConfig {
-                    trials: spec.trials,
-                    seed,
-                    cap,
-                };
-                let started = std::time::Instant::now();
-                let result = experiment::run_experiment(
-                    &config,
-                    &perceived,
-                    world,
-                    || factory.runner(),
-                    &|| progress(1),
-                )?;
-                let seconds = started.elapsed().as_secs_f64();
-                write_atomically(
-                    &out_dir.join(format!("{}.csv", spec.file_stem())),
-                    result.curve.to_csv().as_bytes(),
-                )?;
-                done.insert(key.clone(), (result.curve, seconds));
+        let mut rows = Vec::new();
+        match &figure.noise_levels {
+            None => {
+                for spec in &figure.curves {
+                    let key = context.run(spec, &mut done, &mut banks)?;
+                    rows.push((spec.label.clone(), key.clone()));
+                    series.push(Series {
+                        label: spec.label.clone(),
+                        curve: done[&key].curve.clone(),
+                    });
+                }
             }
-            let (curve, _) = &done[&key];
-            series.push(Series {
-                label: spec.label.clone(),
-                curve: curve.clone(),
-            });
+            Some(levels) => {
+                for spec in &figure.curves {
+                    let mut points = Vec::new();
+                    for (index, level) in levels.iter().enumerate() {
+                        let key = context.run(&spec.at_noise(*level), &mut done, &mut banks)?;
+                        let run = &done[&key];
+                        rows.push((format!("{}, noise {level}", spec.label), key.clone()));
+                        points.push(crate::experiment::curve::Point {
+                            position: index + 1,
+                            mean: run.summary.mean,
+                            ci95_low: run.summary.low,
+                            ci95_high: run.summary.high,
+                            trials: spec.trials,
+                            cap_hits: run.curve.cap_hits(),
+                        });
+                    }
+                    series.push(Series {
+                        label: spec.label.clone(),
+                        curve: Curve { points, cap },
+                    });
+                }
+            }
         }
+        let axis = match &figure.noise_levels {
+            None => XAxis::positions(),
+            Some(levels) => XAxis {
+                label: "noise level (0: nominal)".into(),
+                first: usize::from(levels.first().copied().unwrap_or(0)),
+            },
+        };
         write_atomically(
             &out_dir.join(format!("{}.svg", figure.name)),
-            report::plot_svg(&figure.title, &series).as_bytes(),
+            report::plot_svg_with(&figure.title, &axis, &series).as_bytes(),
         )?;
-        let png = report::plot_png(&figure.title, &series, 1200, 750)
+        let png = report::plot_png_with(&figure.title, &axis, &series, 1200, 750)
             .map_err(|e| Error::Invalid(format!("{}: {e}", figure.name)))?;
         write_atomically(&out_dir.join(format!("{}.png", figure.name)), &png)?;
         report += &format!(
@@ -227,20 +526,83 @@ pub fn run(
             figure.title, figure.name, figure.name
         );
         report += &format!("The paper: {}\n\n", figure.paper);
-        report += &report::markdown_table(&series);
-        report += "\n| curve | mean over positions 2-9 | capped visits | seconds |\n| --- | --- | --- | --- |\n";
-        for spec in &figure.curves {
-            let (curve, seconds) = &done[&spec.key()];
+        if figure.noise_levels.is_none() {
+            report += &report::markdown_table(&series);
+            report += "\n";
+        }
+        report +=
+            "| curve | mean 2-9 [95% CI] | capped visits | seconds |\n| --- | --- | --- | --- |\n";
+        for (label, key) in &rows {
+            let run = &done[key];
             report += &format!(
-                "| {} | {:.2} | {} | {:.1} |\n",
-                spec.label,
-                curve.mean_over(2, 9),
-                curve.cap_hits(),
-                seconds
+                "| {} | {:.3} [{:.3}, {:.3}] | {} | {:.1} |\n",
+                label,
+                run.summary.mean,
+                run.summary.low,
+                run.summary.high,
+                run.curve.cap_hits(),
+                run.seconds
             );
         }
         report += "\n";
     }
+    report += &comparisons(plan, &done);
     write_atomically(&out_dir.join("report.md"), report.as_bytes())?;
     Ok(report)
+}
+
+/// The beyond-the-paper targets, computed from the runs: the hybrid against the ontology in the
+/// nominal world, and against the best other approach at each noise level.
+fn comparisons(plan: &[Figure], done: &HashMap<String, Run>) -> String {
+    let Some(noise) = plan.iter().find(|f| f.noise_levels.is_some()) else {
+        return String::new();
+    };
+    let levels = noise.noise_levels.clone().unwrap_or_default();
+    let find = |approach: Approach, level: u8| {
+        noise
+            .curves
+            .iter()
+            .find(|c| c.approach == approach)
+            .and_then(|c| done.get(&c.at_noise(level).key()))
+            .map(|run| run.summary)
+    };
+    let mut out = String::from("## The hybrid against the others\n\n");
+    if let (Some(hybrid), Some(ontology)) = (find(Approach::Hybrid, 0), find(Approach::Ontology, 0))
+    {
+        let gain = 100.0 * (ontology.mean - hybrid.mean) / ontology.mean;
+        let room = 100.0 * (ontology.mean - 1.0) / ontology.mean;
+        let extra = 100.0 * (ontology.mean - hybrid.mean) / (ontology.mean - 1.0);
+        out += &format!(
+            "- Nominal world: hybrid {:.3} against ontology {:.3} mean attempts over positions \
+             2-9: {gain:.1} % lower (a policy can be at most {room:.1} % lower, since every visit \
+             takes at least one attempt); {extra:.0} % fewer failed attempts.\n",
+            hybrid.mean, ontology.mean
+        );
+    }
+    for level in levels.iter().filter(|l| **l > 0) {
+        let Some(hybrid) = find(Approach::Hybrid, *level) else {
+            continue;
+        };
+        let best = noise
+            .curves
+            .iter()
+            .filter(|c| c.approach != Approach::Hybrid)
+            .filter_map(|c| find(c.approach, *level).map(|s| (c.label.clone(), s)))
+            .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean));
+        if let Some((label, other)) = best {
+            let verdict = if hybrid.mean <= other.mean {
+                "no worse than"
+            } else if hybrid.overlaps(&other) {
+                "within the confidence interval of"
+            } else {
+                "worse than"
+            };
+            out += &format!(
+                "- Noise level {level}: hybrid {:.3} [{:.3}, {:.3}], {verdict} the best other \
+                 approach, {label} {:.3} [{:.3}, {:.3}].\n",
+                hybrid.mean, hybrid.low, hybrid.high, other.mean, other.low, other.high
+            );
+        }
+    }
+    out + "\n"
 }

@@ -61,6 +61,25 @@ const MAX_MARKED_POSITIONS: usize = 30;
 /// Opacity of a confidence band.
 const BAND_OPACITY: f64 = 0.18;
 
+/// What the x axis of a chart counts: its label, and the value of the first point (position 1).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct XAxis {
+    /// The axis label.
+    pub label: String,
+    /// The value shown at position 1 (the next positions count up from it).
+    pub first: usize,
+}
+
+impl XAxis {
+    /// The learning curve's axis: the object position, from 1.
+    pub fn positions() -> Self {
+        XAxis {
+            label: "object position".into(),
+            first: 1,
+        }
+    }
+}
+
 /// One curve of a chart or table, with the name its legend and column show.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -101,13 +120,29 @@ pub enum ReportError {
 /// library still report an error, the document returned is a blank chart holding the title and
 /// the error message instead.
 pub fn plot_svg(title: &str, series: &[Series]) -> String {
-    try_plot_svg(title, series).unwrap_or_else(|error| error_svg(title, &error))
+    plot_svg_with(title, &XAxis::positions(), series)
+}
+
+/// [`plot_svg`] over another x axis (a point's position p is drawn at `first + p - 1`).
+pub fn plot_svg_with(title: &str, axis: &XAxis, series: &[Series]) -> String {
+    try_plot_svg(title, axis, series).unwrap_or_else(|error| error_svg(title, &error))
 }
 
 /// The learning-curve chart of `series` as a `width` × `height` PNG (8-bit RGB), fonts and
 /// strokes scaled from the 800 × 500 design.
 pub fn plot_png(
     title: &str,
+    series: &[Series],
+    width: u32,
+    height: u32,
+) -> Result<Vec<u8>, ReportError> {
+    plot_png_with(title, &XAxis::positions(), series, width, height)
+}
+
+/// [`plot_png`] over another x axis.
+pub fn plot_png_with(
+    title: &str,
+    axis: &XAxis,
     series: &[Series],
     width: u32,
     height: u32,
@@ -133,7 +168,7 @@ pub fn plot_png(
     {
         let backend = BitMapBackend::with_buffer(&mut pixels, (width, height));
         let root = Typeset::new(backend, font, true).into_drawing_area();
-        draw_chart(&root, title, series)?;
+        draw_chart(&root, title, axis, series)?;
         root.present().map_err(draw_error)?;
     }
     let mut png_bytes = Vec::new();
@@ -179,13 +214,13 @@ pub fn markdown_table(series: &[Series]) -> String {
 }
 
 /// [`plot_svg`], with its error.
-fn try_plot_svg(title: &str, series: &[Series]) -> Result<String, ReportError> {
+fn try_plot_svg(title: &str, axis: &XAxis, series: &[Series]) -> Result<String, ReportError> {
     let font = load_font()?;
     let mut svg = String::new();
     {
         let backend = SVGBackend::with_string(&mut svg, SVG_SIZE);
         let root = Typeset::new(backend, font, false).into_drawing_area();
-        draw_chart(&root, title, series)?;
+        draw_chart(&root, title, axis, series)?;
         root.present().map_err(draw_error)?;
     }
     Ok(svg)
@@ -541,6 +576,7 @@ fn y_label(y: &f64) -> String {
 fn draw_chart<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
+    axis: &XAxis,
     series: &[Series],
 ) -> Result<(), ReportError> {
     let layout = Layout::new(root.dim_in_pixel());
@@ -575,11 +611,11 @@ fn draw_chart<DB: DrawingBackend>(
         .map_err(draw_error)?;
     chart
         .configure_mesh()
-        .x_desc("object position")
+        .x_desc(axis.label.as_str())
         .y_desc("mean attempts")
         .axis_desc_style(layout.font(15.0).color(&BLACK))
         .label_style(layout.font(13.0).color(&BLACK))
-        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_label_formatter(&|x| format!("{:.0}", x - 1.0 + axis.first as f64))
         .y_label_formatter(&y_label)
         .bold_line_style(BLACK.mix(0.1).stroke_width(1))
         .light_line_style(TRANSPARENT)

@@ -453,3 +453,64 @@ fn noise_level_out_of_range_is_bad_input() {
         assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
     }
 }
+
+/// `afford figures` end to end on a tiny budget: every chart as SVG and PNG, the CSVs, and a
+/// report that compares the hybrid with the others in each world.
+#[test]
+fn figures_writes_every_chart_and_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("figures");
+    let run = afford(&[
+        "figures",
+        "--trials",
+        "2",
+        "--episodes",
+        "1",
+        "--out-dir",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    for name in [
+        "fig4a",
+        "fig4b",
+        "fig4c",
+        "fig7",
+        "variants",
+        "approaches",
+        "hybrid",
+        "noise2",
+        "noise",
+    ] {
+        let svg = std::fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg"), "{name}");
+        let png = std::fs::read(out.join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[..4], b"\x89PNG", "{name}");
+    }
+    let noise = std::fs::read_to_string(out.join("noise.svg")).unwrap();
+    assert!(noise.contains("noise level (0: nominal)"));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("## The hybrid against the others"),
+        "{report}"
+    );
+    for line in [
+        "- Nominal world: hybrid",
+        "- Noise level 1:",
+        "- Noise level 3:",
+    ] {
+        assert!(report.contains(line), "{line}\n{report}");
+    }
+    let csvs = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "csv")
+        })
+        .count();
+    // 9 voting term sets and variants + the 10× curve + ties first, 2 ontology, random, oracle,
+    // thompson, 6 hybrid, and the five approaches at noise 1-3: each distinct curve once.
+    assert_eq!(csvs, 11 + 2 + 1 + 1 + 1 + 6 + 15, "{csvs}");
+}

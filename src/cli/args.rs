@@ -162,6 +162,9 @@ pub enum Command {
         out_dir: PathBuf,
         #[command(flatten)]
         protocol: ProtocolArgs,
+        /// Noisy episodes simulated per object and grasp for the noisy worlds' figures.
+        #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES)]
+        episodes: usize,
         #[command(flatten)]
         inputs: Inputs,
     },

@@ -356,8 +356,14 @@ pub fn figures(
     trials: usize,
     seed: u64,
     cap: usize,
+    episodes: usize,
     inputs: &Inputs,
 ) -> Result<(), Error> {
+    if trials == 0 || cap == 0 || episodes == 0 {
+        return Err(Error::Invalid(
+            "figures: --trials, --cap and --episodes must be at least 1".to_owned(),
+        ));
+    }
     let session = Session::open(&options(inputs, &[]))?;
     let world = world_table(&session, &EpisodeConfig::default())?;
     std::fs::create_dir_all(out_dir).map_err(|error| Error::Write {
@@ -365,9 +371,14 @@ pub fn figures(
         error,
     })?;
     let plan = afford::figures::plan(trials);
-    let total: usize = plan.iter().flat_map(|f| &f.curves).map(|c| c.trials).sum();
+    let total = afford::figures::total_trials(&plan);
     let bar = progress_bar(total, "figures");
-    let report = afford::figures::run(&session, &world, &plan, seed, cap, out_dir, &|n| {
+    let settings = afford::figures::Settings {
+        seed,
+        cap,
+        episodes,
+    };
+    let report = afford::figures::run(&session, &world, &plan, &settings, out_dir, &|n| {
         bar.inc(n as u64)
     })?;
     bar.finish_and_clear();

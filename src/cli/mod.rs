@@ -98,12 +98,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Figures {
             out_dir,
             protocol,
+            episodes,
             inputs,
         } => commands::figures(
             &out_dir,
             protocol.trials,
             protocol.seed,
             protocol.cap,
+            episodes,
             &inputs,
         ),
     }
