@@ -510,7 +510,7 @@ fn figures_writes_every_chart_and_the_report() {
                 .is_some_and(|x| x == "csv")
         })
         .count();
-    // 9 voting term sets and variants + the 10× curve + ties first, 2 ontology, random, oracle,
+    // 8 voting term sets, the 10× curve, ties first and no repeat; 2 ontology, random, oracle,
     // thompson, 6 hybrid, and the five approaches at noise 1-3: each distinct curve once.
     assert_eq!(csvs, 11 + 2 + 1 + 1 + 1 + 6 + 15, "{csvs}");
 }
