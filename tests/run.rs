@@ -341,6 +341,31 @@ fn explain_shows_the_ontology_chain_and_the_votes() {
     let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
     assert_eq!(value["approach"], "voting");
     assert_eq!(value["votes"].as_array().unwrap().len(), 16);
+    // The large salt box slipped from above at small force: the diagnosis (more force) rules out
+    // above at no and small force; its known success decides.
+    let run = afford(&[
+        "explain",
+        "--object",
+        "saltbox-large",
+        "--data",
+        kb,
+        "--approach",
+        "hybrid",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(value["approach"], "hybrid");
+    assert_eq!(
+        value["ruled_out"],
+        serde_json::json!(["above/none", "above/small"])
+    );
+    assert_eq!(value["candidates"], serde_json::json!(["above/large"]));
+    assert_eq!(
+        value["decision"],
+        "known successful action of its object type"
+    );
 }
 
 /// Thompson sampling in the nominal world, seed 1, 6 trials, cap 16: the figures this build

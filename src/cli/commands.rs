@@ -258,7 +258,7 @@ pub fn explain(
     let (text, value) = match approach {
         ApproachArg::Random | ApproachArg::Oracle | ApproachArg::Thompson => {
             return Err(Error::Invalid(format!(
-                "explain --approach: expected ontology or voting, got {}",
+                "explain --approach: expected ontology, voting or hybrid, got {}",
                 approach_of(approach).name()
             )));
         }
@@ -292,6 +292,46 @@ pub fn explain(
                     "vote": r.vote,
                 })).collect::<Vec<_>>(),
                 "best": best.to_string(),
+            });
+            (text, value)
+        }
+        ApproachArg::Hybrid => {
+            use afford::policy::hybrid::{DEFAULT_SWITCH, HybridPolicy, Step, plan};
+            let ontology = OntologyPolicy::new(&session.queries, false)?;
+            let evidence = ontology.evidence(
+                &session.store,
+                &object_view.shape.clone().into(),
+                &object_view.size.clone().into(),
+            )?;
+            let hybrid = HybridPolicy::new(&session.queries, DEFAULT_SWITCH, true)?;
+            let diagnosis =
+                hybrid.diagnose(&session.store, &object_view.shape, &object_view.size)?;
+            let (branch, candidates) = match plan(&evidence, &diagnosis, &[], DEFAULT_SWITCH) {
+                Step::Known(c) => ("known successful action of its object type".to_owned(), c),
+                Step::Rules(reason, c) => (format!("rules (evidence thin): {reason}"), c),
+                Step::Votes(c) => ("votes: the largest V of Eq. 1 among".to_owned(), c),
+            };
+            let listed =
+                |grasps: &[Grasp]| grasps.iter().map(|g| g.to_string()).collect::<Vec<_>>();
+            let text = format!(
+                "object {object}: shape {shape}, size {size} · hybrid (switch {DEFAULT_SWITCH})\n\
+                 attempts on object types of the same shape or size: {}\n\
+                 failed on its object type (excluded): {}\n\
+                 ruled out by the diagnosis: {}\n\
+                 a grasp from above preferred: {}\n\
+                 decision: {branch}\ncandidates: {}\n",
+                evidence.related_attempts,
+                names(&evidence.failed).join(", "),
+                names(&diagnosis.ruled_out).join(", "),
+                if diagnosis.prefer_above { "yes" } else { "no" },
+                listed(&candidates).join(", ")
+            );
+            let value = json!({
+                "object": object, "shape": shape, "size": size, "approach": "hybrid",
+                "switch": DEFAULT_SWITCH, "related_attempts": evidence.related_attempts,
+                "failed": names(&evidence.failed), "ruled_out": names(&diagnosis.ruled_out),
+                "prefer_above": diagnosis.prefer_above, "decision": branch,
+                "candidates": listed(&candidates),
             });
             (text, value)
         }
