@@ -105,7 +105,6 @@ impl Summary {
                 window.iter().sum::<usize>() as f64 / window.len() as f64
             })
             .collect();
-        let n = per_trial.len() as f64;
         if per_trial.is_empty() {
             return Summary {
                 mean: f64::NAN,
@@ -113,13 +112,7 @@ impl Summary {
                 high: f64::NAN,
             };
         }
-        let mean = per_trial.iter().sum::<f64>() / n;
-        let variance = if per_trial.len() > 1 {
-            per_trial.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
-        } else {
-            0.0
-        };
-        let half = 1.96 * (variance / n).sqrt();
+        let (mean, half) = crate::experiment::curve::mean_and_ci95(&per_trial);
         Summary {
             mean,
             low: mean - half,

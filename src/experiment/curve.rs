@@ -38,14 +38,7 @@ impl Curve {
                     .iter()
                     .filter_map(|t| t.attempts.get(position).map(|&a| a as f64))
                     .collect();
-                let n = values.len() as f64;
-                let mean = values.iter().sum::<f64>() / n;
-                let variance = if values.len() > 1 {
-                    values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
-                } else {
-                    0.0
-                };
-                let half_width = 1.96 * (variance / n).sqrt();
+                let (mean, half_width) = mean_and_ci95(&values);
                 Point {
                     position: position + 1,
                     mean,
@@ -104,4 +97,17 @@ pub fn curves_csv(curves: &[(String, Curve)]) -> String {
         }
     }
     out
+}
+
+/// The mean of `values` and the half-width of its 95% confidence interval (normal approximation,
+/// sample variance; 0 for a single value).
+pub fn mean_and_ci95(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let variance = if values.len() > 1 {
+        values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (mean, 1.96 * (variance / n).sqrt())
 }

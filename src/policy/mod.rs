@@ -10,8 +10,9 @@ pub mod voting;
 
 use crate::domain::{Force, Grasp, Region};
 use crate::error::Error;
-use crate::store::KnowledgeStore;
+use crate::store::{KnowledgeStore, StoreError};
 use oxigraph::model::{NamedNode, Term};
+use oxigraph::sparql::QuerySolution;
 use rand::rngs::StdRng;
 
 /// The object as the policy perceives it.
@@ -70,4 +71,42 @@ pub fn force_of(term: &Term) -> Option<Force> {
     Force::ALL
         .into_iter()
         .find(|f| crate::ontology::vocab::force_individual(*f) == *node)
+}
+
+/// The rows of a per-grasp query (votes, Thompson evidence), one per grasp, in grasp order. `row`
+/// reads a solution's other columns, given its grasp and a way to name the query in an error; an
+/// error names the query and what is wrong, so an edited query that lost a grasp, repeated one or
+/// lost a column says so.
+pub(crate) fn rows_by_grasp<T>(
+    source_name: &str,
+    solutions: &[QuerySolution],
+    mut row: impl FnMut(Grasp, &QuerySolution, &dyn Fn(String) -> StoreError) -> Result<T, StoreError>,
+) -> Result<Vec<T>, StoreError> {
+    let unexpected = |message: String| StoreError::UnexpectedResult {
+        source_name: source_name.to_owned(),
+        message,
+    };
+    let mut rows: Vec<Option<T>> = Grasp::ALL.iter().map(|_| None).collect();
+    for solution in solutions {
+        let (Some(region), Some(force)) = (
+            solution.get("region").and_then(region_of),
+            solution.get("force").and_then(force_of),
+        ) else {
+            return Err(unexpected(format!(
+                "expected ?region and ?force to be region and force values, found {:?} and {:?}",
+                solution.get("region").map(Term::to_string),
+                solution.get("force").map(Term::to_string)
+            )));
+        };
+        let grasp = Grasp::new(region, force);
+        let value = row(grasp, solution, &unexpected)?;
+        if rows[grasp.index()].replace(value).is_some() {
+            return Err(unexpected(format!("grasp {grasp}: more than one row")));
+        }
+    }
+    Grasp::ALL
+        .iter()
+        .zip(rows)
+        .map(|(grasp, row)| row.ok_or_else(|| unexpected(format!("no row for grasp {grasp}"))))
+        .collect()
 }

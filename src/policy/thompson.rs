@@ -9,7 +9,7 @@
 //! each grasp's posterior with the trial's RNG and the largest θ among the grasps not yet failed in
 //! this visit is tried.
 
-use super::{Choice, Policy, Situation, force_of, region_of};
+use super::{Choice, Policy, Situation};
 use crate::domain::Grasp;
 use crate::error::Error;
 use crate::store::queries::QuerySource;
@@ -159,21 +159,7 @@ fn evidence_from_solutions(
     source_name: &str,
     solutions: &[QuerySolution],
 ) -> Result<Vec<Evidence>, StoreError> {
-    let unexpected = |message: String| StoreError::UnexpectedResult {
-        source_name: source_name.to_owned(),
-        message,
-    };
-    let mut rows: [Option<Evidence>; 16] = [None; 16];
-    for solution in solutions {
-        let (Some(region), Some(force)) = (
-            solution.get("region").and_then(region_of),
-            solution.get("force").and_then(force_of),
-        ) else {
-            return Err(unexpected(
-                "expected ?region and ?force to be region and force values".to_owned(),
-            ));
-        };
-        let grasp = Grasp::new(region, force);
+    super::rows_by_grasp(source_name, solutions, |grasp, solution, unexpected| {
         let count = |name: &str| -> Result<u64, StoreError> {
             match solution.get(name) {
                 Some(Term::Literal(literal)) => literal.value().parse().ok(),
@@ -218,15 +204,8 @@ fn evidence_from_solutions(
                 "grasp {grasp}: the counts of G, Sh, Sz and ShSz are not nested"
             )));
         }
-        if rows[grasp.index()].replace(evidence).is_some() {
-            return Err(unexpected(format!("grasp {grasp}: more than one row")));
-        }
-    }
-    Grasp::ALL
-        .iter()
-        .zip(rows)
-        .map(|(grasp, row)| row.ok_or_else(|| unexpected(format!("no row for grasp {grasp}"))))
-        .collect()
+        Ok(evidence)
+    })
 }
 
 /// The decision over the evidence: one θ drawn from each grasp's posterior, in grasp order (so a

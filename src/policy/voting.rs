@@ -9,7 +9,7 @@
 //! The counts, terms and V come from one aggregate query, queries/voting/votes.rq, over the same
 //! attempt triples the ontology policy reads: there is no second record of attempts.
 
-use super::{Choice, Policy, Situation, force_of, region_of};
+use super::{Choice, Policy, Situation};
 use crate::domain::{Grasp, UnknownName};
 use crate::error::Error;
 use crate::store::queries::QuerySource;
@@ -289,23 +289,7 @@ fn rows_from_solutions(
     source_name: &str,
     solutions: &[QuerySolution],
 ) -> Result<Vec<VoteRow>, StoreError> {
-    let unexpected = |message: String| StoreError::UnexpectedResult {
-        source_name: source_name.to_owned(),
-        message,
-    };
-    let mut rows: [Option<VoteRow>; 16] = [None; 16];
-    for solution in solutions {
-        let (Some(region), Some(force)) = (
-            solution.get("region").and_then(region_of),
-            solution.get("force").and_then(force_of),
-        ) else {
-            return Err(unexpected(format!(
-                "expected ?region and ?force to be region and force values, found {:?} and {:?}",
-                solution.get("region").map(Term::to_string),
-                solution.get("force").map(Term::to_string)
-            )));
-        };
-        let grasp = Grasp::new(region, force);
+    super::rows_by_grasp(source_name, solutions, |grasp, solution, unexpected| {
         let number = |name: &str| -> Result<&str, StoreError> {
             match solution.get(name) {
                 Some(Term::Literal(literal)) => Ok(literal.value()),
@@ -338,23 +322,15 @@ fn rows_from_solutions(
                 probability: real(&format!("p{suffix}"))?,
             })
         };
-        let row = VoteRow {
+        Ok(VoteRow {
             grasp,
             g: term("G")?,
             sh: term("Sh")?,
             sz: term("Sz")?,
             shsz: term("ShSz")?,
             vote: real("vote")?,
-        };
-        if rows[grasp.index()].replace(row).is_some() {
-            return Err(unexpected(format!("grasp {grasp}: more than one row")));
-        }
-    }
-    Grasp::ALL
-        .iter()
-        .zip(rows)
-        .map(|(grasp, row)| row.ok_or_else(|| unexpected(format!("no row for grasp {grasp}"))))
-        .collect()
+        })
+    })
 }
 
 /// True when `vote` equals `best` within [`TIE_TOLERANCE`] (relative).
