@@ -174,7 +174,7 @@ fn malformed_functional_syntax_is_one_line_with_position() {
     let run = afford(&["check", &data("malformed.ofn")]);
     assert_bad_input(
         &run,
-        &["malformed.ofn:5:1: OWL functional syntax syntax error: expected ClassExpression"],
+        &["malformed.ofn:5:1: OWL functional syntax error: expected ClassExpression"],
     );
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
 }

@@ -44,7 +44,7 @@ impl SourceFormat {
             SourceFormat::Turtle => "Turtle",
             SourceFormat::NTriples => "N-Triples",
             SourceFormat::RdfXml => "RDF/XML",
-            SourceFormat::OwlFunctional => "OWL functional syntax",
+            SourceFormat::OwlFunctional => "OWL functional",
             SourceFormat::OwlXml => "OWL/XML",
         }
     }
