@@ -3,7 +3,8 @@
 //! - rules: time to record one attempt (writer + rules to a fixpoint), target ≤ 100 µs;
 //! - ontology choice: one evidence query and decision;
 //! - dataset: the 144 episodes, target ≤ 2 s;
-//! - experiment: trials per second per approach.
+//! - experiment: per approach, trials per second at 10,000 trials (AFFORD_BENCH_TRIALS overrides)
+//!   and the time per attempt split into choosing, writing, rules and outcome; then peak RSS.
 
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
 use afford::dataset::Dataset;
@@ -137,8 +138,26 @@ fn main() {
 
     if wanted("experiment") {
         let perceived = experiment::perceive_catalogue(&session.catalogue).unwrap();
-        for approach in [Approach::Ontology, Approach::Random, Approach::Oracle] {
-            let trials = 1000;
+        let trials: usize = std::env::var("AFFORD_BENCH_TRIALS")
+            .ok()
+            .map(|v| v.parse().expect("AFFORD_BENCH_TRIALS: a number of trials"))
+            .unwrap_or(10_000);
+        // AFFORD_BENCH_APPROACHES=ontology,voting limits the approaches run.
+        let only = std::env::var("AFFORD_BENCH_APPROACHES").ok();
+        for approach in [
+            Approach::Ontology,
+            Approach::Voting,
+            Approach::Hybrid,
+            Approach::Thompson,
+            Approach::Random,
+            Approach::Oracle,
+        ] {
+            if only
+                .as_deref()
+                .is_some_and(|o| !o.split(',').any(|n| n == approach.name()))
+            {
+                continue;
+            }
             let factory = RunnerFactory {
                 documents: &documents,
                 queries: &queries,
@@ -162,12 +181,35 @@ fn main() {
             .unwrap();
             let seconds = started.elapsed().as_secs_f64();
             let attempts: usize = result.trials.iter().flat_map(|t| &t.attempts).sum();
+            let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
             println!(
-                "experiment {}: {trials} trials in {seconds:.2} s ({:.0} trials/s, {:.1} µs per attempt, {attempts} attempts)",
+                "experiment {}: {trials} trials in {seconds:.2} s on {} threads ({:.0} trials/s, {attempts} attempts, {:.1} µs wall per attempt)",
                 approach.name(),
+                rayon::current_num_threads(),
                 trials as f64 / seconds,
                 seconds * 1e6 / attempts as f64
             );
+            println!(
+                "  µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}; per trial outside attempts {:.0} µs; process peak RSS so far {}",
+                result.timings.setup.as_secs_f64() * 1e6 / trials as f64,
+                peak_rss()
+            );
         }
+        println!(
+            "experiment: peak RSS of the whole bench process so far (VmHWM): {}",
+            peak_rss()
+        );
     }
+}
+
+/// The process's peak resident set size, from /proc/self/status (Linux; "unknown" elsewhere).
+fn peak_rss() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .map(|l| l["VmHWM:".len()..].trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown".to_owned())
 }

@@ -133,6 +133,7 @@ impl RunnerFactory<'_> {
             writer: KnowledgeWriter::new(rules),
             policy: self.policy()?,
             fresh_store: Some(Box::new(fresh)),
+            timings: Default::default(),
         })
     }
 }

@@ -58,6 +58,8 @@ pub struct RuleSet {
     rules: Vec<Rule>,
     /// Per rule: total time spent and the number of operations run, for `cargo bench`.
     timings: Vec<(std::time::Duration, usize)>,
+    /// Total time in `saturate` (rule operations, triggers and delta upkeep), for the time split.
+    saturating: std::time::Duration,
     delta: NamedNode,
     next: NamedNode,
 }
@@ -87,6 +89,7 @@ impl RuleSet {
         }
         Ok(RuleSet {
             timings: vec![(std::time::Duration::ZERO, 0); rules.len()],
+            saturating: std::time::Duration::ZERO,
             rules,
             delta: NamedNode::new_unchecked(DELTA_GRAPH),
             next: NamedNode::new_unchecked(NEXT_GRAPH),
@@ -142,7 +145,23 @@ impl RuleSet {
             .collect()
     }
 
+    /// Total time spent saturating so far (every rule round, trigger check and delta upkeep).
+    pub fn saturating(&self) -> std::time::Duration {
+        self.saturating
+    }
+
     fn saturate(
+        &mut self,
+        transaction: &mut Transaction<'_>,
+        new: &[Triple],
+    ) -> Result<Saturation, StoreError> {
+        let started = std::time::Instant::now();
+        let result = self.saturate_rounds(transaction, new);
+        self.saturating += started.elapsed();
+        result
+    }
+
+    fn saturate_rounds(
         &mut self,
         transaction: &mut Transaction<'_>,
         new: &[Triple],

@@ -464,6 +464,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
                 p.position, p.mean, p.ci95_low, p.ci95_high, p.cap_hits
             );
         }
+        let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
+        out += &format!(
+            "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+        );
         out += &format!(
             "mean over positions 2-9: {:.3} · cap_hits {} · {:.2} s\n\n",
             result.curve.mean_over(2, 9),

@@ -18,6 +18,8 @@ use rand::prelude::*;
 use rand::rngs::StdRng;
 use rayon::prelude::*;
 use std::collections::HashSet;
+use std::ops::AddAssign;
+use std::time::{Duration, Instant};
 pub use world::{EpisodeBank, World};
 
 /// The outcome of every grasp on every object, as the simulator gave it (nominal world).
@@ -66,6 +68,48 @@ pub struct TrialRecord {
     pub capped: Vec<bool>,
 }
 
+/// Where the attempts' time went, summed over attempts (thread time: on several threads the sum
+/// exceeds the wall time). Measured beside the run; it never feeds back into choices or outcomes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct AttemptTimings {
+    /// In `policy.choose` (the policy's queries and decision).
+    pub choose: Duration,
+    /// In the writer, rules excluded: building the attempt's triples and the transaction.
+    pub write: Duration,
+    /// In the rules' saturation.
+    pub rules: Duration,
+    /// In the world's outcome lookup.
+    pub outcome: Duration,
+    /// Attempts timed.
+    pub attempts: usize,
+    /// Outside the attempts: each trial's fresh store, reset and perceiving its objects.
+    pub setup: Duration,
+}
+
+impl AttemptTimings {
+    /// Microseconds per attempt: (choose, write, rules, outcome).
+    pub fn micros_per_attempt(&self) -> [f64; 4] {
+        let per = |d: Duration| d.as_secs_f64() * 1e6 / self.attempts.max(1) as f64;
+        [
+            per(self.choose),
+            per(self.write),
+            per(self.rules),
+            per(self.outcome),
+        ]
+    }
+}
+
+impl AddAssign for AttemptTimings {
+    fn add_assign(&mut self, other: AttemptTimings) {
+        self.choose += other.choose;
+        self.write += other.write;
+        self.rules += other.rules;
+        self.outcome += other.outcome;
+        self.attempts += other.attempts;
+        self.setup += other.setup;
+    }
+}
+
 /// Everything an experiment produced.
 #[derive(Debug, Clone)]
 pub struct ExperimentResult {
@@ -75,6 +119,8 @@ pub struct ExperimentResult {
     pub trials: Vec<TrialRecord>,
     /// The learning curve.
     pub curve: Curve,
+    /// Where the attempts' time went (varies run to run; not part of the results).
+    pub timings: AttemptTimings,
 }
 
 /// A seed for trial `index` of a run with `seed`: splitmix64 of the pair, so streams are
@@ -120,6 +166,8 @@ pub struct TrialRunner<'a> {
     pub policy: Box<dyn Policy + 'a>,
     /// Builds a fresh store with the ontology, used at the start of each trial when set.
     pub fresh_store: Option<Box<dyn Fn() -> Result<KnowledgeStore, Error> + 'a>>,
+    /// Where this runner's attempts spent their time, accumulated over its runs.
+    pub timings: AttemptTimings,
 }
 
 impl TrialRunner<'_> {
@@ -132,6 +180,8 @@ impl TrialRunner<'_> {
         cap: usize,
         rng: &mut StdRng,
     ) -> Result<TrialRecord, Error> {
+        let started = Instant::now();
+        let before = self.timings;
         self.writer.reset(&self.store)?;
         if let Some(fresh) = &self.fresh_store {
             // A new store per trial: oxigraph's in-memory store keeps removed quads' versions,
@@ -155,8 +205,12 @@ impl TrialRunner<'_> {
                     object,
                     tried: &tried,
                 };
+                let started = Instant::now();
                 let choice = self.policy.choose(&situation, rng)?;
+                let chosen = Instant::now();
                 let outcome = world.outcome(index, choice.grasp, rng);
+                let looked_up = Instant::now();
+                let rules_before = self.writer.rules().saturating();
                 self.writer.record(
                     &self.store,
                     &object.shape,
@@ -164,6 +218,16 @@ impl TrialRunner<'_> {
                     choice.grasp,
                     outcome,
                 )?;
+                let recorded = looked_up.elapsed();
+                let rules = self.writer.rules().saturating() - rules_before;
+                self.timings += AttemptTimings {
+                    choose: chosen - started,
+                    write: recorded.saturating_sub(rules),
+                    rules,
+                    outcome: looked_up - chosen,
+                    attempts: 1,
+                    ..AttemptTimings::default()
+                };
                 tried.push(choice.grasp);
                 if outcome.is_success() {
                     succeeded = true;
@@ -173,6 +237,10 @@ impl TrialRunner<'_> {
             record.attempts.push(tried.len());
             record.capped.push(!succeeded);
         }
+        let attempts = self.timings.choose + self.timings.write + self.timings.rules
+            - (before.choose + before.write + before.rules);
+        let outcome = self.timings.outcome - before.outcome;
+        self.timings.setup += started.elapsed().saturating_sub(attempts + outcome);
         Ok(record)
     }
 }
@@ -210,7 +278,7 @@ where
 {
     let orders = orders(perceived.len(), config.trials, config.seed);
     let name = make_runner()?.policy.name();
-    let trials: Vec<TrialRecord> = orders
+    let trials: Vec<(TrialRecord, AttemptTimings)> = orders
         .par_iter()
         .enumerate()
         .map_init(
@@ -218,16 +286,25 @@ where
             |runner, (index, order)| {
                 let runner = runner.as_mut().map_err(|e| Error::Invalid(e.clone()))?;
                 let mut rng = StdRng::seed_from_u64(trial_seed(config.seed, index as u64));
-                let record = runner.run(perceived, world, order, config.cap, &mut rng);
+                let record = runner.run(perceived, world, order, config.cap, &mut rng)?;
                 progress();
-                record
+                Ok((record, std::mem::take(&mut runner.timings)))
             },
         )
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, Error>>()?;
+    let mut timings = AttemptTimings::default();
+    let trials: Vec<TrialRecord> = trials
+        .into_iter()
+        .map(|(record, time)| {
+            timings += time;
+            record
+        })
+        .collect();
     let curve = Curve::from_trials(&trials, config.cap);
     Ok(ExperimentResult {
         policy: name,
         trials,
         curve,
+        timings,
     })
 }
