@@ -98,6 +98,18 @@ fn main() {
         println!(
             "voting: one vote (16 grasps, 4 terms) on a 30-attempt knowledge base: {per:.1} µs"
         );
+
+        // The fixed cost of one evaluation, whatever the query.
+        let empty = oxigraph::sparql::SparqlEvaluator::new()
+            .parse_query("ASK {}")
+            .unwrap();
+        let n = 20_000;
+        let started = Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(empty.clone().on_store(store.oxigraph()).execute().unwrap());
+        }
+        let per = started.elapsed().as_secs_f64() * 1e6 / n as f64;
+        println!("sparql: one empty query (ASK {{}}): {per:.1} µs");
     }
 
     let world = Dataset::simulate(&session.catalogue, &EpisodeConfig::default())

@@ -3,6 +3,7 @@
 //!
 //! The entry point is [`KnowledgeStore`]; SPARQL texts come from [`queries`].
 
+pub mod clock;
 pub mod queries;
 pub mod results;
 
