@@ -152,9 +152,15 @@ impl KnowledgeWriter {
     pub fn reset(&mut self, store: &KnowledgeStore) -> Result<(), StoreError> {
         store.clear(Graph::Learned)?;
         store.clear(Graph::Inferred)?;
+        self.forget();
+        Ok(())
+    }
+
+    /// Forget what this writer knows of a store that is being replaced by one with an empty
+    /// learned graph (clearing the old one would be work thrown away).
+    pub fn forget(&mut self) {
         self.attempts = 0;
         self.types.clear();
-        Ok(())
     }
 
     /// Perceive an object of this shape and size: the first time, add its object type.

@@ -182,11 +182,13 @@ impl TrialRunner<'_> {
     ) -> Result<TrialRecord, Error> {
         let started = Instant::now();
         let before = self.timings;
-        self.writer.reset(&self.store)?;
         if let Some(fresh) = &self.fresh_store {
             // A new store per trial: oxigraph's in-memory store keeps removed quads' versions,
             // which would slow every later lookup of a long run.
             self.store = fresh()?;
+            self.writer.forget();
+        } else {
+            self.writer.reset(&self.store)?;
         }
         let mut record = TrialRecord {
             order: order.to_vec(),
