@@ -32,7 +32,8 @@ pub fn since_epoch(since: std::time::Duration) -> Duration {
     .expect("months and seconds are both non-negative")
 }
 
-/// The proleptic Gregorian (year, month 1-12, day 1-31) of a count of days since 1970-01-01.
+/// The proleptic Gregorian (year, month 1-12, day 1-31) of a count of days since 1970-01-01, by
+/// Howard Hinnant's civil-from-days algorithm ("chrono-Compatible Low-Level Date Algorithms").
 fn civil_from_days(days: i64) -> (i64, i64, i64) {
     // Days from 0000-03-01, in 400-year eras of 146,097 days; a year runs March to February so
     // the leap day ends it.
