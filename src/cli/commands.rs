@@ -255,6 +255,14 @@ pub fn explain(
         local_name(object_view.shape.as_str()),
         local_name(object_view.size.as_str()),
     );
+    // What the ontology's evidence query says of the object (the ontology and hybrid read it).
+    let ontology_evidence = || -> Result<afford::policy::ontology::Evidence, Error> {
+        OntologyPolicy::new(&session.queries, false)?.evidence(
+            &session.store,
+            &object_view.shape.clone().into(),
+            &object_view.size.clone().into(),
+        )
+    };
     let (text, value) = match approach {
         ApproachArg::Random | ApproachArg::Oracle | ApproachArg::Thompson => {
             return Err(Error::Invalid(format!(
@@ -297,12 +305,7 @@ pub fn explain(
         }
         ApproachArg::Hybrid => {
             use afford::policy::hybrid::{DEFAULT_SWITCH, HybridPolicy, Step, plan};
-            let ontology = OntologyPolicy::new(&session.queries, false)?;
-            let evidence = ontology.evidence(
-                &session.store,
-                &object_view.shape.clone().into(),
-                &object_view.size.clone().into(),
-            )?;
+            let evidence = ontology_evidence()?;
             let hybrid = HybridPolicy::new(&session.queries, DEFAULT_SWITCH, true)?;
             let diagnosis =
                 hybrid.diagnose(&session.store, &object_view.shape, &object_view.size)?;
@@ -336,12 +339,7 @@ pub fn explain(
             (text, value)
         }
         _ => {
-            let policy = OntologyPolicy::new(&session.queries, false)?;
-            let evidence = policy.evidence(
-                &session.store,
-                &object_view.shape.clone().into(),
-                &object_view.size.clone().into(),
-            )?;
+            let evidence = ontology_evidence()?;
             let (reason, candidates) = decide(&evidence, false);
             let list = |grasps: &std::collections::BTreeSet<Grasp>| {
                 if grasps.is_empty() {
