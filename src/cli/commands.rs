@@ -338,7 +338,7 @@ pub fn explain(
             });
             (text, value)
         }
-        _ => {
+        ApproachArg::Ontology => {
             let evidence = ontology_evidence()?;
             let (reason, candidates) = decide(&evidence, false);
             let list = |grasps: &std::collections::BTreeSet<Grasp>| {

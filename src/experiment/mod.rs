@@ -181,7 +181,8 @@ impl TrialRunner<'_> {
         rng: &mut StdRng,
     ) -> Result<TrialRecord, Error> {
         let started = Instant::now();
-        let before = self.timings;
+        // Time inside attempts; the rest of the trial is setup.
+        let mut in_attempts = Duration::ZERO;
         if let Some(fresh) = &self.fresh_store {
             // A new store per trial: oxigraph's in-memory store keeps removed quads' versions,
             // which would slow every later lookup of a long run.
@@ -221,6 +222,7 @@ impl TrialRunner<'_> {
                     outcome,
                 )?;
                 let recorded = looked_up.elapsed();
+                in_attempts += recorded + (looked_up - started);
                 let rules = self.writer.rules().saturating() - rules_before;
                 self.timings += AttemptTimings {
                     choose: chosen - started,
@@ -239,10 +241,7 @@ impl TrialRunner<'_> {
             record.attempts.push(tried.len());
             record.capped.push(!succeeded);
         }
-        let attempts = self.timings.choose + self.timings.write + self.timings.rules
-            - (before.choose + before.write + before.rules);
-        let outcome = self.timings.outcome - before.outcome;
-        self.timings.setup += started.elapsed().saturating_sub(attempts + outcome);
+        self.timings.setup += started.elapsed().saturating_sub(in_attempts);
         Ok(record)
     }
 }
