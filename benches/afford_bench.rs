@@ -47,6 +47,7 @@ fn main() {
         for _ in 0..repeats {
             store = KnowledgeStore::new();
             store.load_documents(&documents, Graph::Ontology).unwrap();
+            afford::rules::entail(&store, &queries, &[Graph::Ontology]).unwrap();
             writer.reset(&store).unwrap();
             writer.perceive(&store, &shape, &size).unwrap();
             let started = Instant::now();

@@ -118,14 +118,20 @@ impl RunnerFactory<'_> {
 
     /// A runner with its own store holding the ontology.
     pub fn runner(&self) -> Result<TrialRunner<'static>, Error> {
-        let triples: Vec<oxigraph::model::Triple> = self
-            .documents
+        // The template: the ontology and what it entails, computed once per worker; each trial
+        // starts from a copy of it (a fresh store: oxigraph's in-memory store keeps every quad
+        // it ever held in its lists, which would slow a long run's lookups).
+        let template = KnowledgeStore::new();
+        template.load_documents(self.documents, Graph::Ontology)?;
+        crate::rules::entail(&template, self.queries, &[Graph::Ontology])?;
+        let quads: Vec<oxigraph::model::Quad> = template
+            .oxigraph()
             .iter()
-            .flat_map(|d| d.triples.iter().cloned())
-            .collect();
+            .collect::<Result<_, _>>()
+            .map_err(crate::store::StoreError::from)?;
         let fresh = move || -> Result<KnowledgeStore, Error> {
             let store = KnowledgeStore::new();
-            store.insert_triples(&triples, Graph::Ontology)?;
+            store.insert_quads(&quads)?;
             Ok(store)
         };
         let rules = RuleSet::load(self.queries)?;

@@ -183,7 +183,9 @@ impl KnowledgeWriter {
         Ok(node)
     }
 
-    /// Record one attempt (perceiving the object type first if needed), in one transaction.
+    /// Record one attempt in one transaction: the object type's axioms too the first time its
+    /// (shape, size) is met, so that a new type and its first attempt are there together or not at
+    /// all, and the rules run once over both.
     pub fn record(
         &mut self,
         store: &KnowledgeStore,
@@ -192,12 +194,20 @@ impl KnowledgeWriter {
         grasp: Grasp,
         outcome: Outcome,
     ) -> Result<Recorded, StoreError> {
-        let object_type = self.perceive(store, shape, size)?;
+        let (object_type, mut triples) = match self.object_type(shape, size) {
+            Some(known) => (known.clone(), Vec::new()),
+            None => object_type_triples(shape, size),
+        };
         let number = self.attempts + 1;
-        let (action, triples) = attempt_triples(number, &object_type, grasp, outcome);
+        let (action, attempt) = attempt_triples(number, &object_type, grasp, outcome);
+        triples.extend(attempt);
         let saturation = self
             .rules
             .insert_and_saturate(store, &triples, Graph::Learned)?;
+        // Only once the transaction committed does the writer count the type and the attempt.
+        self.types
+            .entry((shape.as_str().to_owned(), size.as_str().to_owned()))
+            .or_insert_with(|| object_type.clone());
         self.attempts = number;
         Ok(Recorded {
             action,
@@ -369,6 +379,7 @@ pub(crate) fn empty_for_tests() -> (KnowledgeStore, KnowledgeWriter) {
         )
         .unwrap();
     let queries = crate::store::queries::QuerySource::embedded();
+    crate::rules::entail(&store, &queries, &[Graph::Ontology]).unwrap();
     (
         store,
         KnowledgeWriter::new(RuleSet::load(&queries).unwrap()),

@@ -19,11 +19,20 @@ pub const DELTA_GRAPH: &str = "https://w3id.org/afford/graph/delta";
 pub const NEXT_GRAPH: &str = "https://w3id.org/afford/graph/next";
 
 /// Graphs a rule must never write to.
-const PROTECTED: [&str; 4] = [
+const PROTECTED: [&str; 5] = [
     crate::ontology::vocab::ONTOLOGY_GRAPH,
     crate::ontology::vocab::LEARNED_GRAPH,
     crate::ontology::vocab::INFERRED_GRAPH,
+    crate::ontology::vocab::ENTAILED_GRAPH,
     DELTA_GRAPH,
+];
+
+/// The graphs whose triples are known: a conclusion already in one of them is not new.
+const KNOWN: [Graph; 4] = [
+    Graph::Ontology,
+    Graph::Learned,
+    Graph::Inferred,
+    Graph::Entailed,
 ];
 
 /// When an operation of a rule can match something new: read from its algebra.
@@ -64,6 +73,10 @@ pub struct RuleSet {
     every_trigger: bool,
     delta: NamedNode,
     next: NamedNode,
+    /// Where the conclusions go: the inferred graph for the rules, the entailed graph for the
+    /// entailment computed at load.
+    conclusions: Graph,
+    known: Vec<NamedNode>,
 }
 
 /// What one saturation did.
@@ -79,8 +92,23 @@ impl RuleSet {
     /// Load queries/rules/*.ru (embedded, or from the override folder), refusing a rule that could
     /// write anywhere but the `next` graph or that deletes.
     pub fn load(queries: &QuerySource) -> Result<Self, StoreError> {
+        Self::load_folder(queries, "rules", Graph::Inferred)
+    }
+
+    /// Load queries/entailment/*.ru: rules run once over the ontology when it is loaded, whose
+    /// conclusions (what the ontology entails) go to the entailed graph, where the per-attempt
+    /// rules look them up.
+    pub fn load_entailment(queries: &QuerySource) -> Result<Self, StoreError> {
+        Self::load_folder(queries, "entailment", Graph::Entailed)
+    }
+
+    fn load_folder(
+        queries: &QuerySource,
+        folder: &str,
+        conclusions: Graph,
+    ) -> Result<Self, StoreError> {
         let mut rules = Vec::new();
-        for path in queries.list("rules", ".ru")? {
+        for path in queries.list(folder, ".ru")? {
             // Parsed by the store first, for its file:line:column syntax errors.
             let update = queries.update(&path)?;
             check_rule(&update)?;
@@ -96,6 +124,8 @@ impl RuleSet {
             rules,
             delta: NamedNode::new_unchecked(DELTA_GRAPH),
             next: NamedNode::new_unchecked(NEXT_GRAPH),
+            conclusions,
+            known: KNOWN.iter().map(|g| g.node()).collect(),
         })
     }
 
@@ -179,7 +209,7 @@ impl RuleSet {
     ) -> Result<Saturation, StoreError> {
         let delta = GraphNameRef::NamedNode(self.delta.as_ref());
         let next = GraphNameRef::NamedNode(self.next.as_ref());
-        let inferred_node = Graph::Inferred.node();
+        let inferred_node = self.conclusions.node();
         let inferred = GraphNameRef::NamedNode(inferred_node.as_ref());
         let mut saturation = Saturation::default();
         // The delta is known here, so triggers are checked without reading the store, and the
@@ -218,10 +248,19 @@ impl RuleSet {
             for quad in &found {
                 transaction.remove(quad.as_ref());
             }
-            if found.is_empty() {
+            // Only what is not yet known is new: the rules need no NOT EXISTS of their own, and
+            // the rounds end when nothing new is found.
+            let mut fresh = Vec::with_capacity(found.len());
+            for quad in found {
+                let triple = Triple::from(quad);
+                if !self.is_known(transaction, &triple)? {
+                    fresh.push(triple);
+                }
+            }
+            if fresh.is_empty() {
                 break;
             }
-            current = found.into_iter().map(Triple::from).collect();
+            current = fresh;
             for triple in &current {
                 transaction.insert(triple.as_ref().in_graph(inferred));
                 transaction.insert(triple.as_ref().in_graph(delta));
@@ -229,6 +268,27 @@ impl RuleSet {
             saturation.inferred += current.len();
         }
         Ok(saturation)
+    }
+}
+
+/// Compute what the ontology (and any knowledge loaded beside it) entails, once, with
+/// queries/entailment/: the conclusions go to the entailed graph, in one transaction.
+pub fn entail(
+    store: &KnowledgeStore,
+    queries: &QuerySource,
+    graphs: &[Graph],
+) -> Result<Saturation, StoreError> {
+    RuleSet::load_entailment(queries)?.saturate_graphs(store, graphs)
+}
+
+impl RuleSet {
+    fn is_known(&self, transaction: &Transaction<'_>, triple: &Triple) -> Result<bool, StoreError> {
+        for graph in &self.known {
+            if transaction.contains(triple.as_ref().in_graph(graph.as_ref()))? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 }
 
@@ -517,10 +577,9 @@ mod tests {
         );
         // 30: a variable predicate, joined with `?property owl:inverseOf ?inverse`.
         let inverse = rules.triggers(2);
-        assert_eq!(inverse.len(), 2);
+        assert_eq!(inverse.len(), 1);
         assert!(inverse[0].predicates.is_empty());
         assert_eq!(inverse[0].joins, vec![(owl("inverseOf"), true)]);
-        assert_eq!(inverse[1].joins, vec![(owl("inverseOf"), false)]);
     }
 
     #[test]

@@ -149,6 +149,7 @@ impl Session {
             }
             None => QuerySource::embedded(),
         };
+        crate::rules::entail(&store, &queries, &[Graph::Ontology, Graph::Learned])?;
         if !data.is_empty() {
             // Loaded knowledge is queried with what the rules infer from it (the affordance index).
             let mut rules = crate::rules::RuleSet::load(&queries)?;

@@ -6,7 +6,8 @@
 # OWL 2 RL cls-int2 and cls-hv2 read on that axiom give T subClassOf (hasShape value s); the rule
 # records it as the annotation T g:typeShape s (and g:typeSize z), which the policies query.
 #
-# Semi-naive: GRAPH afford:delta holds what is new this round; conclusions go to afford:next.
+# Semi-naive: GRAPH afford:delta holds what is new this round; conclusions go to afford:next, and
+# the engine keeps only those not yet known (so no rule needs a NOT EXISTS of its own).
 PREFIX g:      <https://w3id.org/afford/grasping#>
 PREFIX owl:    <http://www.w3.org/2002/07/owl#>
 PREFIX rdf:    <http://www.w3.org/1999/02/22-rdf-syntax-ns#>
@@ -20,7 +21,6 @@ WHERE {
     ?members rdf:rest*/rdf:first ?restriction .
     ?restriction owl:onProperty g:hasShape ; owl:hasValue ?shape .
   }
-  FILTER NOT EXISTS { ?type g:typeShape ?shape }
 } ;
 
 INSERT { GRAPH afford:next { ?type g:typeSize ?size } }
@@ -31,5 +31,4 @@ WHERE {
     ?members rdf:rest*/rdf:first ?restriction .
     ?restriction owl:onProperty g:hasSize ; owl:hasValue ?size .
   }
-  FILTER NOT EXISTS { ?type g:typeSize ?size }
 }

@@ -1,7 +1,8 @@
 # Rule 30: inverse properties on assertions.
 #
 # Paper, Section III: "every property has an appropriately named inverse property".
-# OWL 2 RL prp-inv1 and prp-inv2: p owl:inverseOf q, x p y  gives  y q x (and the other way).
+# OWL 2 RL prp-inv1 and prp-inv2: p owl:inverseOf q, x p y  gives  y q x (and the other way). The
+# entailed graph states each inverseOf both ways (queries/entailment/20), so one form covers both.
 PREFIX owl:    <http://www.w3.org/2002/07/owl#>
 PREFIX afford: <https://w3id.org/afford/graph/>
 
@@ -10,13 +11,4 @@ WHERE {
   GRAPH afford:delta { ?x ?property ?y }
   ?property owl:inverseOf ?inverse .
   FILTER(isIRI(?y))
-  FILTER NOT EXISTS { ?y ?inverse ?x }
-} ;
-
-INSERT { GRAPH afford:next { ?y ?property ?x } }
-WHERE {
-  GRAPH afford:delta { ?x ?inverse ?y }
-  ?property owl:inverseOf ?inverse .
-  FILTER(isIRI(?y))
-  FILTER NOT EXISTS { ?y ?property ?x }
 }

@@ -3,7 +3,8 @@
 # Paper, Section III.A: "newAction uses(graspRegion), newAction uses(graspForce) and newAction
 # hasOutcome(outcome)". The writer states A subClassOf (uses value r), (uses value f) and
 # (leadsTo value o). The rule indexes them as g:actionRegion, g:actionForce and g:actionOutcome, by
-# the class of the value (cax-sco: r is a GraspRegion through its value class).
+# the class of the value (cax-sco: r is a GraspRegion through its value class, a membership the
+# entailed graph holds: queries/entailment/10).
 # The writer adds an action's restrictions with the action, so they are matched inside the delta.
 PREFIX g:      <https://w3id.org/afford/grasping#>
 PREFIX owl:    <http://www.w3.org/2002/07/owl#>
@@ -17,8 +18,7 @@ WHERE {
     ?action rdfs:subClassOf ?restriction .
     ?restriction owl:onProperty g:uses ; owl:hasValue ?value .
   }
-  ?value rdf:type/rdfs:subClassOf g:GraspRegion .
-  FILTER NOT EXISTS { ?action g:actionRegion ?value }
+  ?value rdf:type g:GraspRegion .
 } ;
 
 INSERT { GRAPH afford:next { ?action g:actionForce ?value } }
@@ -27,8 +27,7 @@ WHERE {
     ?action rdfs:subClassOf ?restriction .
     ?restriction owl:onProperty g:uses ; owl:hasValue ?value .
   }
-  ?value rdf:type/rdfs:subClassOf g:GraspForce .
-  FILTER NOT EXISTS { ?action g:actionForce ?value }
+  ?value rdf:type g:GraspForce .
 } ;
 
 INSERT { GRAPH afford:next { ?action g:actionOutcome ?value } }
@@ -37,5 +36,4 @@ WHERE {
     ?action rdfs:subClassOf ?restriction .
     ?restriction owl:onProperty g:leadsTo ; owl:hasValue ?value .
   }
-  FILTER NOT EXISTS { ?action g:actionOutcome ?value }
 }

@@ -14,7 +14,6 @@ INSERT { GRAPH afford:next { ?action rdfs:subClassOf g:SuccessfulAction } }
 WHERE {
   GRAPH afford:delta { ?action g:actionOutcome ?outcome }
   ?outcome rdf:type g:Success .
-  FILTER NOT EXISTS { ?action rdfs:subClassOf g:SuccessfulAction }
 } ;
 
 INSERT { GRAPH afford:next { ?action rdfs:subClassOf g:FailedAction } }
@@ -22,5 +21,4 @@ WHERE {
   GRAPH afford:delta { ?action g:actionOutcome ?outcome }
   ?outcome rdf:type ?failure .
   VALUES ?failure { g:PositionError g:GraspError g:LiftError g:SimulationError }
-  FILTER NOT EXISTS { ?action rdfs:subClassOf g:FailedAction }
 }

@@ -14,5 +14,4 @@ WHERE {
     ?type rdfs:subClassOf ?restriction .
     ?restriction owl:onProperty g:affords ; owl:someValuesFrom ?action .
   }
-  FILTER NOT EXISTS { ?type g:affordsAction ?action }
 }

@@ -11,5 +11,4 @@ WHERE {
   GRAPH afford:delta { ?action g:actionOutcome ?outcome }
   ?outcome rdf:type ?kind .
   ?kind g:suggests ?remedy .
-  FILTER NOT EXISTS { ?action g:remedy ?remedy }
 }

@@ -209,8 +209,6 @@ impl TrialRunner<'_> {
         };
         for &index in order {
             let object = &perceived[index];
-            self.writer
-                .perceive(&self.store, &object.shape, &object.size)?;
             let mut tried: Vec<Grasp> = Vec::new();
             let mut succeeded = false;
             while tried.len() < cap {

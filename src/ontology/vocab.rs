@@ -23,6 +23,9 @@ pub const ONTOLOGY_GRAPH: &str = "https://w3id.org/afford/graph/ontology";
 pub const LEARNED_GRAPH: &str = "https://w3id.org/afford/graph/learned";
 /// Named graph holding what the rules materialised.
 pub const INFERRED_GRAPH: &str = "https://w3id.org/afford/graph/inferred";
+/// Named graph holding what the ontology entails, computed once at load (queries/entailment/):
+/// the closures the per-attempt rules look up instead of walking.
+pub const ENTAILED_GRAPH: &str = "https://w3id.org/afford/graph/entailed";
 
 /// OWL namespace.
 pub const OWL: &str = "http://www.w3.org/2002/07/owl#";

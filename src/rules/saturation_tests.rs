@@ -37,6 +37,7 @@ fn ontology_store() -> KnowledgeStore {
             Graph::Ontology,
         )
         .unwrap();
+    super::entail(&store, &QuerySource::embedded(), &[Graph::Ontology]).unwrap();
     store
 }
 
@@ -89,6 +90,11 @@ fn run_sequence(seed: u64) -> Vec<String> {
         if rng.random_range(0..6) == 0 {
             let triples = object_triples(number, classes.choose(&mut rng).unwrap(), shape, size);
             for (store, rules) in stores.iter().zip(object_rules.iter_mut()) {
+                // As knowledge loaded beside the ontology: what it entails first, then the rules.
+                RuleSet::load_entailment(&QuerySource::embedded())
+                    .unwrap()
+                    .insert_and_saturate(store, &triples, Graph::Learned)
+                    .unwrap();
                 rules
                     .insert_and_saturate(store, &triples, Graph::Learned)
                     .unwrap();
@@ -130,6 +136,7 @@ fn run_sequence(seed: u64) -> Vec<String> {
                 Graph::Learned,
             )
             .unwrap();
+        super::entail(&scratch, &QuerySource::embedded(), &[Graph::Learned]).unwrap();
         rules.saturate_graphs(&scratch, &[Graph::Learned]).unwrap();
         assert_same(seed, name, &incremental, &quads(&scratch, Graph::Inferred));
     }

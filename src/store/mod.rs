@@ -11,7 +11,7 @@ pub mod results;
 mod transaction_tests;
 
 use crate::ontology::load::{Document, Position};
-use crate::ontology::vocab::{self, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH};
+use crate::ontology::vocab::{self, ENTAILED_GRAPH, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH};
 use oxigraph::io::{RdfFormat, RdfSerializer};
 use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Term, Triple};
 use oxigraph::sparql::{
@@ -29,6 +29,9 @@ pub enum Graph {
     Learned,
     /// What the rules materialised.
     Inferred,
+    /// What the ontology entails, computed once at load by queries/entailment/ (class
+    /// memberships through subclass chains, inverse properties both ways).
+    Entailed,
 }
 
 impl Graph {
@@ -38,6 +41,7 @@ impl Graph {
             Graph::Ontology => ONTOLOGY_GRAPH,
             Graph::Learned => LEARNED_GRAPH,
             Graph::Inferred => INFERRED_GRAPH,
+            Graph::Entailed => ENTAILED_GRAPH,
         }
     }
 
@@ -258,6 +262,16 @@ impl KnowledgeStore {
             for triple in &document.triples {
                 transaction.insert(triple.as_ref().in_graph(graph_name.as_ref()));
             }
+        }
+        transaction.commit()?;
+        Ok(())
+    }
+
+    /// Add quads (a template's, graphs and all) in one transaction.
+    pub fn insert_quads(&self, quads: &[oxigraph::model::Quad]) -> Result<(), StoreError> {
+        let mut transaction = self.store.start_transaction()?;
+        for quad in quads {
+            transaction.insert(quad.as_ref());
         }
         transaction.commit()?;
         Ok(())

@@ -31,6 +31,8 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "policy/diagnosis.rq",
     "voting/votes.rq",
     "thompson/evidence.rq",
+    "entailment/10_class_membership.ru",
+    "entailment/20_inverse_of.ru",
     "rules/10_object_type_index.ru",
     "rules/20_object_type_membership.ru",
     "rules/30_inverse_properties.ru",
