@@ -443,7 +443,6 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
                 .unwrap_or(ApproachArg::Ontology),
         );
         let mut runner: TrialRunner = factory(approach).runner()?;
-        let mut rng = StdRng::seed_from_u64(experiment::trial_seed(args.seed, 0));
         let order = if transfer {
             protocol.orders(1, args.seed).remove(0)
         } else {
@@ -454,7 +453,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             visits.world(),
             &order,
             args.cap,
-            &mut rng,
+            (args.seed, 0),
         )?;
         if let Some(path) = &args.save_kb {
             outputs.push((path, knowledge_bytes(&runner.store, path)?));

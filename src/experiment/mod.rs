@@ -138,6 +138,18 @@ pub fn trial_seed(seed: u64, index: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Mixed into the master seed for the worlds' streams, so they are apart from the policies'.
+const WORLD_STREAM: u64 = 0x5EED_0FA0_B5E4_7ED0;
+
+/// The world's random stream for one attempt: it depends only on (seed, trial, object, grasp, how
+/// many times the trial tried that grasp on that object before), never on how many numbers the
+/// policy drew, so every approach meets the same world and comparisons under noise are paired.
+pub fn attempt_stream(seed: u64, trial: u64, object: usize, grasp: Grasp, repeat: usize) -> StdRng {
+    let trial = trial_seed(seed ^ WORLD_STREAM, trial);
+    let cell = trial_seed(trial, (object * Grasp::ALL.len() + grasp.index()) as u64);
+    StdRng::seed_from_u64(trial_seed(cell, repeat as u64))
+}
+
 /// The trials' object orders: random permutations, none repeated while distinct ones remain.
 pub fn orders(objects: usize, trials: usize, seed: u64) -> Vec<Vec<usize>> {
     permutations(objects, trials, trial_seed(seed, u64::MAX))
@@ -182,15 +194,18 @@ pub struct TrialRunner<'a> {
 }
 
 impl TrialRunner<'_> {
-    /// Run one trial: reset the learned knowledge, then visit the objects in `order`.
+    /// Run trial `trial` of a run seeded with `seed`: reset the learned knowledge, then visit
+    /// the objects in `order`. The policy draws from the trial's stream (seeded from (seed,
+    /// trial)); the world from its own ([`attempt_stream`]).
     pub fn run(
         &mut self,
         perceived: &[Perceived],
         world: &dyn World,
         order: &[usize],
         cap: usize,
-        rng: &mut StdRng,
+        (seed, trial): (u64, u64),
     ) -> Result<TrialRecord, Error> {
+        let rng = &mut StdRng::seed_from_u64(trial_seed(seed, trial));
         let started = Instant::now();
         // Time inside attempts; the rest of the trial is setup.
         let mut in_attempts = Duration::ZERO;
@@ -220,7 +235,9 @@ impl TrialRunner<'_> {
                 let started = Instant::now();
                 let choice = self.policy.choose(&situation, rng)?;
                 let chosen = Instant::now();
-                let outcome = world.outcome(index, choice.grasp, rng);
+                let repeat = tried.iter().filter(|g| **g == choice.grasp).count();
+                let mut draws = attempt_stream(seed, trial, index, choice.grasp, repeat);
+                let outcome = world.outcome(index, choice.grasp, &mut draws);
                 let looked_up = Instant::now();
                 let rules_before = self.writer.rules().saturating();
                 self.writer.record(
@@ -318,8 +335,8 @@ where
             || make_runner().map_err(|e| e.to_string()),
             |runner, (index, order)| {
                 let runner = runner.as_mut().map_err(|e| Error::Invalid(e.clone()))?;
-                let mut rng = StdRng::seed_from_u64(trial_seed(config.seed, index as u64));
-                let record = runner.run(perceived, world, order, config.cap, &mut rng)?;
+                let record =
+                    runner.run(perceived, world, order, config.cap, (config.seed, index as u64))?;
                 progress();
                 Ok((record, std::mem::take(&mut runner.timings)))
             },

@@ -14,7 +14,8 @@ use rayon::prelude::*;
 /// Where an attempt's outcome comes from.
 pub trait World: Sync {
     /// The outcome of one attempt of `grasp` on catalogue object `object`. A world may draw from
-    /// `rng` (the trial's): the nominal one does not, so its results need no draw.
+    /// `rng`, the world's own stream for this attempt (`experiment::attempt_stream`), never the
+    /// policy's; the nominal one draws nothing.
     fn outcome(&self, object: usize, grasp: Grasp, rng: &mut StdRng) -> Outcome;
 }
 
@@ -68,7 +69,7 @@ pub fn bank_episode_seed(seed: u64, object: usize, grasp: Grasp, k: usize) -> u6
 }
 
 /// The uncertain world: for each object and grasp, K noisy episodes; an attempt is one of them,
-/// drawn uniformly with the trial's RNG.
+/// drawn uniformly with the world's stream for that attempt.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct EpisodeBank {
     /// Object identifiers, in catalogue order.
