@@ -28,6 +28,9 @@ pub enum Error {
     /// A name (object, region, force, hand) is not known.
     #[error(transparent)]
     UnknownName(#[from] UnknownName),
+    /// A policy could not decide (an engine failure).
+    #[error(transparent)]
+    Policy(#[from] crate::policy::PolicyError),
     /// Invalid input of another kind, described.
     #[error("{0}")]
     Invalid(String),
@@ -52,6 +55,7 @@ impl Error {
             | Error::UnknownName(_)
             | Error::Invalid(_) => true,
             Error::Write { .. } => true,
+            Error::Policy(_) => false,
             Error::Store(error) => matches!(
                 error,
                 StoreError::Syntax { .. }

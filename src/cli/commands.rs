@@ -211,19 +211,19 @@ pub fn vote(
     inputs: &Inputs,
 ) -> Result<(), Error> {
     use afford::policy::voting::{VotingPolicy, vote_table_text};
-    use afford::policy::{Perceived, Policy, Situation};
+    use afford::policy::{Perceived, Situation};
     let voting_options = policy_options(false, voting)?;
     let session = Session::open(&options(inputs, data))?;
     let perceived: &Perceived = &worlds::perceived_object(&session, outcomes, object)?;
-    let mut policy = VotingPolicy::new(
+    let policy = VotingPolicy::new(
         &session.queries,
         voting_options.terms,
         voting_options.ties,
         voting_options.no_repeat,
     )?;
-    let rows = policy.votes(&session.store, &perceived.shape, &perceived.size)?;
     let mut rng = StdRng::seed_from_u64(seed);
-    let choice = policy.choose(
+    // The vote table and the choice the policy makes from it, as the policy explains them.
+    let explanation = policy.explain(
         &Situation {
             store: &session.store,
             object: perceived,
@@ -231,12 +231,13 @@ pub fn vote(
         },
         &mut rng,
     )?;
+    let (rows, choice) = (&explanation.votes, explanation.choice());
     let mut out = format!(
         "object {object} · terms {} · ties {}
 ",
         voting_options.terms, voting_options.ties
     );
-    out += &vote_table_text(&rows, choice.grasp, voting_options.terms);
+    out += &vote_table_text(rows, choice.grasp, voting_options.terms);
     out += &format!(
         "chosen: {} ({})
 ",

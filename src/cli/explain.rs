@@ -1,4 +1,5 @@
-//! `afford explain`: what a policy reads for an object and the grasp it picks, rendered.
+//! `afford explain`: the policy's own explanation (the evidence it read and the decision it took
+//! for an object) rendered; nothing is recomputed here.
 
 use super::args::{Inputs, VotingArgs};
 use super::commands::policy_options;
@@ -33,10 +34,10 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
     use super::args::ExplainApproach;
     use afford::domain::Grasp;
     use afford::ontology::vocab::local_name;
-    use afford::policy::hybrid::{DEFAULT_SWITCH, HybridPolicy, Step, plan};
-    use afford::policy::ontology::{OntologyPolicy, decide};
+    use afford::policy::Situation;
+    use afford::policy::hybrid::{self, DEFAULT_SWITCH, HybridPolicy};
+    use afford::policy::ontology::OntologyPolicy;
     use afford::policy::voting::VotingPolicy;
-    use afford::policy::{Policy, Situation};
     use serde_json::json;
     let session = Session::open(&options(inputs, data))?;
     let object_view = &worlds::perceived_object(&session, outcomes, object)?;
@@ -59,31 +60,25 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
         object: object_view,
         tried: &[],
     };
-    // The grasp the policy itself picks with this seed: what explain explains.
+    // The policy's own explanation with this seed: the evidence and the decision it chooses by.
     let mut rng = StdRng::seed_from_u64(seed);
-    let ontology_evidence = || -> Result<afford::policy::ontology::Evidence, Error> {
-        OntologyPolicy::new(&session.queries, false)?.evidence(
-            &session.store,
-            &object_view.shape.clone().into(),
-            &object_view.size.clone().into(),
-        )
-    };
     let (mut text, mut value, choice) = match approach {
         ExplainApproach::Voting => {
             let options = policy_options(false, voting)?;
-            let mut policy = VotingPolicy::new(
+            let policy = VotingPolicy::new(
                 &session.queries,
                 options.terms,
                 options.ties,
                 options.no_repeat,
             )?;
-            let rows = policy.votes(&session.store, &object_view.shape, &object_view.size)?;
-            let choice = policy.choose(&situation, &mut rng)?;
+            let explanation = policy.explain(&situation, &mut rng)?;
+            let choice = explanation.choice();
+            let rows = &explanation.votes;
             let text = format!(
                 "object {object} ({shape}, {size}) · voting {} · ties {}\n{}",
                 options.terms,
                 options.ties,
-                afford::policy::voting::vote_table_text(&rows, choice.grasp, options.terms)
+                afford::policy::voting::vote_table_text(rows, choice.grasp, options.terms)
             );
             let value = json!({
                 "object": object, "shape": shape, "size": size, "approach": "voting",
@@ -99,19 +94,21 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
             (text, value, choice)
         }
         ExplainApproach::Hybrid => {
-            let evidence = ontology_evidence()?;
-            let mut hybrid = HybridPolicy::new(&session.queries, DEFAULT_SWITCH, true)?;
-            let diagnosis =
-                hybrid.diagnose(&session.store, &object_view.shape, &object_view.size)?;
-            let (branch, candidates) = match plan(&evidence, &diagnosis, &[], DEFAULT_SWITCH) {
-                Step::Known(c) => ("known successful action of its object type".to_owned(), c),
-                Step::Rules(reason, c) => (format!("rules (evidence thin): {reason}"), c),
-                Step::Votes(c) => (
-                    "votes: the largest V of Eq. 1 among the candidates".to_owned(),
-                    c,
-                ),
+            let policy = HybridPolicy::new(&session.queries, DEFAULT_SWITCH, true)?;
+            let explanation = policy.explain(&situation, &mut rng)?;
+            let (evidence, diagnosis) = (&explanation.evidence, &explanation.diagnosis);
+            let branch = match &explanation.decision {
+                hybrid::Decision::Known { .. } => {
+                    "known successful action of its object type".to_owned()
+                }
+                hybrid::Decision::Rules { rung, .. } => {
+                    format!("rules (evidence thin): {}", rung.name())
+                }
+                hybrid::Decision::Votes { .. } => {
+                    "votes: the largest V of Eq. 1 among the candidates".to_owned()
+                }
             };
-            let choice = hybrid.choose(&situation, &mut rng)?;
+            let candidates = explanation.decision.candidates();
             let text = format!(
                 "object {object}: shape {shape}, size {size} · hybrid (switch {DEFAULT_SWITCH})\n\
                  attempts on object types of the same shape or size: {}\n\
@@ -133,14 +130,14 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
                 "prefer_above": diagnosis.prefer_above, "decision": branch,
                 "candidates": names(&mut candidates.iter()),
             });
-            (text, value, choice)
+            (text, value, explanation.choice())
         }
         ExplainApproach::Ontology => {
-            let evidence = ontology_evidence()?;
-            let (reason, candidates) = decide(&evidence, false);
-            let both: Vec<String> = names(&mut evidence.size.intersection(&evidence.shape));
-            let choice =
-                OntologyPolicy::new(&session.queries, false)?.choose(&situation, &mut rng)?;
+            let policy = OntologyPolicy::new(&session.queries, false)?;
+            let explanation = policy.explain(&situation, &mut rng)?;
+            let (evidence, decision) = (&explanation.evidence, &explanation.decision);
+            let reason = decision.step.description();
+            let both: Vec<String> = names(&mut evidence.size_and_shape().iter());
             let text = format!(
                 "object {object}: shape {shape}, size {size}\n\
                  known successes of its object type: {}\n\
@@ -154,7 +151,7 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
                 list(names(&mut evidence.size.iter())),
                 list(names(&mut evidence.shape.iter())),
                 list(both.clone()),
-                list(names(&mut candidates.iter())),
+                list(names(&mut decision.candidates.iter())),
             );
             let value = json!({
                 "object": object, "shape": shape, "size": size, "approach": "ontology",
@@ -162,9 +159,9 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
                 "action_size": names(&mut evidence.size.iter()),
                 "action_shape": names(&mut evidence.shape.iter()),
                 "intersection": both, "decision": reason,
-                "candidates": names(&mut candidates.iter()),
+                "candidates": names(&mut decision.candidates.iter()),
             });
-            (text, value, choice)
+            (text, value, explanation.choice())
         }
     };
     text += &format!(

@@ -17,20 +17,25 @@ impl Policy for RandomPolicy {
     }
 
     fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
-        let untried: Vec<Grasp> = Grasp::ALL
-            .into_iter()
-            .filter(|g| !situation.tried.contains(g))
-            .collect();
-        let pool = if untried.is_empty() {
-            Grasp::ALL.to_vec()
-        } else {
-            untried
-        };
-        let grasp = *pool.choose(rng).expect("16 grasps");
-        Ok(Choice {
-            grasp,
-            reason: format!("random among {} untried grasps", pool.len()),
-        })
+        Ok(untried_at_random(situation.tried, rng))
+    }
+}
+
+/// A grasp not in `tried` drawn uniformly (any grasp once all were tried): one draw from `rng`.
+pub fn untried_at_random(tried: &[Grasp], rng: &mut StdRng) -> Choice {
+    let untried: Vec<Grasp> = Grasp::ALL
+        .into_iter()
+        .filter(|g| !tried.contains(g))
+        .collect();
+    let pool = if untried.is_empty() {
+        Grasp::ALL.to_vec()
+    } else {
+        untried
+    };
+    let grasp = *pool.choose(rng).expect("16 grasps");
+    Choice {
+        grasp,
+        reason: format!("random among {} untried grasps", pool.len()),
     }
 }
 
@@ -53,7 +58,7 @@ impl Policy for OraclePolicy {
                 grasp: *grasp,
                 reason: "a grasp the simulator says succeeds".to_owned(),
             }),
-            None => RandomPolicy.choose(situation, rng),
+            None => Ok(untried_at_random(situation.tried, rng)),
         }
     }
 }

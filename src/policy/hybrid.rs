@@ -11,16 +11,21 @@
 //!   actionSize); once it is not, or when the cascade has nothing left, the largest V of Eq. 1 over
 //!   the grasps left (queries/voting/votes.rq).
 //! - `graspFromAbove` makes grasps of the region above preferred among the candidates.
+//!
+//! It composes evidence, not policies: the ontology's sets ([`EvidenceQuery`]), the diagnosis
+//! rows and the vote table ([`VoteQuery`]), with the ontology's [`cascade`] written once.
 
-use super::ontology::{Evidence, OntologyPolicy};
-use super::voting::{Terms, Ties, VotingPolicy};
-use super::{Choice, Policy, Situation, force_of, region_of};
+use super::evidence::{grasp_of, rows_about};
+use super::ontology::{Evidence, EvidenceQuery, Rung, cascade};
+use super::voting::{self, Terms, Ties, VoteQuery, VoteRow};
+use super::{Choice, Policy, Situation};
 use crate::domain::{Grasp, Region};
 use crate::error::Error;
 use crate::ontology::vocab::grasping;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query};
 use oxigraph::model::{NamedNode, Term};
+use oxigraph::sparql::QuerySolution;
 use rand::prelude::*;
 use rand::rngs::StdRng;
 use std::collections::BTreeSet;
@@ -40,11 +45,12 @@ pub struct Diagnosis {
     pub prefer_above: bool,
 }
 
-/// The hybrid policy.
+/// The hybrid policy: it reads the ontology's evidence, the diagnosis and, when the votes decide,
+/// the vote table; it calls no other policy.
 #[derive(Clone)]
 pub struct HybridPolicy {
-    ontology: OntologyPolicy,
-    voting: VotingPolicy,
+    rules: EvidenceQuery,
+    votes: VoteQuery,
     diagnosis_query: Query,
     /// Related attempts from which V decides instead of the rules.
     pub switch: usize,
@@ -58,8 +64,8 @@ impl HybridPolicy {
     /// The policy with the shipped (or overridden) queries.
     pub fn new(queries: &QuerySource, switch: usize, diagnosis: bool) -> Result<Self, Error> {
         Ok(HybridPolicy {
-            ontology: OntologyPolicy::new(queries, false)?,
-            voting: VotingPolicy::new(queries, Terms::EQ1, Ties::Random, true)?,
+            rules: EvidenceQuery::new(queries)?,
+            votes: VoteQuery::new(queries, Terms::EQ1)?,
             diagnosis_query: queries.query("policy/diagnosis.rq")?,
             switch,
             diagnosis,
@@ -74,40 +80,80 @@ impl HybridPolicy {
         shape: &NamedNode,
         size: &NamedNode,
     ) -> Result<Diagnosis, Error> {
-        let solutions = store.select(
-            &self.diagnosis_query,
-            &[
-                ("shape", shape.clone().into()),
-                ("size", size.clone().into()),
-            ],
-        )?;
+        let rows = rows_about(store, &self.diagnosis_query, shape, size, &[])?;
+        Ok(Diagnosis::from_rows(&rows))
+    }
+
+    /// The evidence for the situation's object and the decision over it: what `choose` returns
+    /// the choice of. The vote table is read only when the votes decide.
+    pub fn explain(
+        &self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Explanation, Error> {
+        let (store, object) = (situation.store, situation.object);
+        let evidence = self.rules.read(store, &object.shape, &object.size)?;
+        let diagnosis = if self.diagnosis {
+            self.diagnose(store, &object.shape, &object.size)?
+        } else {
+            Diagnosis::default()
+        };
+        let decision = match plan(&evidence, &diagnosis, situation.tried, self.switch) {
+            Step::Known(candidates) => Decision::Known {
+                grasp: draw(&candidates, rng),
+                candidates,
+            },
+            Step::Rules(rung, candidates) => Decision::Rules {
+                rung,
+                grasp: draw(&candidates, rng),
+                candidates,
+            },
+            Step::Votes(candidates) => {
+                let votes = self.votes.read(store, &object.shape, &object.size)?;
+                let vote = vote_among(&votes, &candidates, situation.tried, rng)?;
+                Decision::Votes {
+                    candidates,
+                    votes,
+                    vote,
+                }
+            }
+        };
+        Ok(Explanation {
+            evidence,
+            diagnosis,
+            switch: self.switch,
+            decision,
+        })
+    }
+}
+
+impl Diagnosis {
+    /// The grasps ruled out and the preference, from the rows of queries/policy/diagnosis.rq
+    /// (rows without a grasp or a remedy are skipped).
+    fn from_rows(rows: &[QuerySolution]) -> Diagnosis {
         let more_force = Term::from(grasping("moreForce"));
         let another_region = Term::from(grasping("anotherRegion"));
         let from_above = Term::from(grasping("graspFromAbove"));
         let mut diagnosis = Diagnosis::default();
-        for row in &solutions.rows {
-            let (Some(region), Some(force), Some(remedy)) = (
-                row.get("region").and_then(region_of),
-                row.get("force").and_then(force_of),
-                row.get("remedy"),
-            ) else {
+        for row in rows {
+            let (Some(grasp), Some(remedy)) = (grasp_of(row), row.get("remedy")) else {
                 continue;
             };
             if *remedy == another_region {
                 diagnosis
                     .ruled_out
-                    .extend(Grasp::ALL.into_iter().filter(|g| g.region == region));
+                    .extend(Grasp::ALL.into_iter().filter(|g| g.region == grasp.region));
             } else if *remedy == more_force {
                 diagnosis.ruled_out.extend(
                     Grasp::ALL
                         .into_iter()
-                        .filter(|g| g.region == region && g.force <= force),
+                        .filter(|g| g.region == grasp.region && g.force <= grasp.force),
                 );
             } else if *remedy == from_above {
                 diagnosis.prefer_above = true;
             }
         }
-        Ok(diagnosis)
+        diagnosis
     }
 }
 
@@ -116,8 +162,8 @@ impl HybridPolicy {
 pub enum Step {
     /// Known successful grasps of the object type.
     Known(Vec<Grasp>),
-    /// The ontology's cascade while evidence is thin: its reason and candidates.
-    Rules(&'static str, Vec<Grasp>),
+    /// The ontology's cascade while evidence is thin: its rung and candidates.
+    Rules(Rung, Vec<Grasp>),
     /// V decides among these grasps.
     Votes(Vec<Grasp>),
 }
@@ -149,34 +195,126 @@ pub fn plan(evidence: &Evidence, diagnosis: &Diagnosis, tried: &[Grasp], switch:
         }
         candidates
     };
-    let within = |set: &BTreeSet<Grasp>| -> Vec<Grasp> {
-        allowed
-            .iter()
-            .copied()
-            .filter(|g| set.contains(g))
-            .collect()
-    };
-    let known = within(&evidence.known);
-    if !known.is_empty() {
-        return Step::Known(known);
+    let thin = evidence.related_attempts < switch;
+    match cascade(evidence, |g| allowed.contains(g), thin) {
+        Some((Rung::Known, candidates)) => Step::Known(candidates),
+        Some((rung, candidates)) => Step::Rules(rung, prefer(candidates)),
+        None => Step::Votes(prefer(allowed)),
     }
-    if evidence.related_attempts < switch {
-        let both: BTreeSet<Grasp> = evidence
-            .size
-            .intersection(&evidence.shape)
-            .copied()
-            .collect();
-        for (reason, candidates) in [
-            ("actionSize ∩ actionShape", within(&both)),
-            ("actionShape", within(&evidence.shape)),
-            ("actionSize", within(&evidence.size)),
-        ] {
-            if !candidates.is_empty() {
-                return Step::Rules(reason, prefer(candidates));
-            }
+}
+
+/// One grasp drawn uniformly from a branch's candidates (one draw from `rng`).
+fn draw(candidates: &[Grasp], rng: &mut StdRng) -> Grasp {
+    *candidates.choose(rng).expect("plan never gives no candidate")
+}
+
+/// The largest V of Eq. 1 among the candidates, ties at random.
+fn vote_among(
+    votes: &[VoteRow],
+    candidates: &[Grasp],
+    tried: &[Grasp],
+    rng: &mut StdRng,
+) -> Result<voting::Decision, Error> {
+    let pool: Vec<VoteRow> = votes
+        .iter()
+        .filter(|row| candidates.contains(&row.grasp))
+        .copied()
+        .collect();
+    voting::decide(&pool, Terms::EQ1, Ties::Random, false, tried, rng)
+}
+
+/// The hybrid's decision: the branch, its candidates and the grasp taken.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Decision {
+    /// A known successful grasp of the object type, drawn at random.
+    Known {
+        /// The known successes allowed.
+        candidates: Vec<Grasp>,
+        /// The one drawn.
+        grasp: Grasp,
+    },
+    /// The ontology's cascade, evidence being thin.
+    Rules {
+        /// The rung that gave the candidates.
+        rung: Rung,
+        /// Its grasps allowed (those from above, when preferred and any is there).
+        candidates: Vec<Grasp>,
+        /// The one drawn.
+        grasp: Grasp,
+    },
+    /// The largest V among the grasps allowed.
+    Votes {
+        /// The grasps allowed.
+        candidates: Vec<Grasp>,
+        /// The vote table read for the object, every grasp.
+        votes: Vec<VoteRow>,
+        /// The voting decision among the candidates.
+        vote: voting::Decision,
+    },
+}
+
+impl Decision {
+    /// The grasp taken.
+    pub fn grasp(&self) -> Grasp {
+        match self {
+            Decision::Known { grasp, .. } | Decision::Rules { grasp, .. } => *grasp,
+            Decision::Votes { vote, .. } => vote.grasp,
         }
     }
-    Step::Votes(prefer(allowed))
+
+    /// The grasps the branch chose among.
+    pub fn candidates(&self) -> &[Grasp] {
+        match self {
+            Decision::Known { candidates, .. }
+            | Decision::Rules { candidates, .. }
+            | Decision::Votes { candidates, .. } => candidates,
+        }
+    }
+
+    /// The branch's index in [`HybridPolicy::branches`].
+    fn branch(&self) -> usize {
+        match self {
+            Decision::Known { .. } => 0,
+            Decision::Rules { .. } => 1,
+            Decision::Votes { .. } => 2,
+        }
+    }
+}
+
+/// What the hybrid policy read and decided for one choice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explanation {
+    /// The ontology's sets for the object.
+    pub evidence: Evidence,
+    /// The diagnosis of its object type (empty when the diagnosis is off).
+    pub diagnosis: Diagnosis,
+    /// Related attempts from which V decides.
+    pub switch: usize,
+    /// The decision.
+    pub decision: Decision,
+}
+
+impl Explanation {
+    /// The choice the policy makes.
+    pub fn choice(&self) -> Choice {
+        let reason = match &self.decision {
+            Decision::Known { .. } => "known successful action of this object type".to_owned(),
+            Decision::Rules { rung, .. } => format!(
+                "rules ({} related attempts < {}): {}",
+                self.evidence.related_attempts,
+                self.switch,
+                rung.name()
+            ),
+            Decision::Votes { vote, .. } => vote.reason(),
+        };
+        Choice {
+            grasp: self.decision.grasp(),
+            reason: format!(
+                "hybrid: {reason}; diagnosis rules out {} grasp(s)",
+                self.diagnosis.ruled_out.len()
+            ),
+        }
+    }
 }
 
 impl Policy for HybridPolicy {
@@ -189,62 +327,9 @@ impl Policy for HybridPolicy {
     }
 
     fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
-        let object = situation.object;
-        let evidence = self.ontology.evidence(
-            situation.store,
-            &Term::from(object.shape.clone()),
-            &Term::from(object.size.clone()),
-        )?;
-        let diagnosis = if self.diagnosis {
-            self.diagnose(situation.store, &object.shape, &object.size)?
-        } else {
-            Diagnosis::default()
-        };
-        let excluded = diagnosis.ruled_out.len();
-        let (grasp, reason) = match plan(&evidence, &diagnosis, situation.tried, self.switch) {
-            Step::Known(candidates) => {
-                self.branches[0] += 1;
-                let grasp = *candidates.choose(rng).expect("never empty");
-                (
-                    grasp,
-                    "known successful action of this object type".to_owned(),
-                )
-            }
-            Step::Rules(reason, candidates) => {
-                self.branches[1] += 1;
-                let grasp = *candidates.choose(rng).expect("never empty");
-                (
-                    grasp,
-                    format!(
-                        "rules ({} related attempts < {}): {reason}",
-                        evidence.related_attempts, self.switch
-                    ),
-                )
-            }
-            Step::Votes(candidates) => {
-                self.branches[2] += 1;
-                let rows = self
-                    .voting
-                    .votes(situation.store, &object.shape, &object.size)?;
-                let pool: Vec<_> = rows
-                    .into_iter()
-                    .filter(|row| candidates.contains(&row.grasp))
-                    .collect();
-                let choice = super::voting::decide(
-                    &pool,
-                    Terms::EQ1,
-                    Ties::Random,
-                    false,
-                    situation.tried,
-                    rng,
-                )?;
-                (choice.grasp, choice.reason)
-            }
-        };
-        Ok(Choice {
-            grasp,
-            reason: format!("hybrid: {reason}; diagnosis rules out {excluded} grasp(s)"),
-        })
+        let explanation = self.explain(situation, rng)?;
+        self.branches[explanation.decision.branch()] += 1;
+        Ok(explanation.choice())
     }
 }
 
@@ -365,7 +450,7 @@ mod tests {
         };
         assert_eq!(
             plan(&thin, &Diagnosis::default(), &[], 4),
-            Step::Rules("actionShape", vec![top_small])
+            Step::Rules(Rung::Shape, vec![top_small])
         );
         let thick = Evidence {
             related_attempts: 4,

@@ -1,18 +1,31 @@
 //! Grasp selection policies: given the object being grasped and what this visit has tried, pick
-//! the next grasp. The ontology and voting policies ask the store with SPARQL from queries/; the
-//! baselines do not read it.
+//! the next grasp. The ontology, voting, hybrid and Thompson policies ask the store with SPARQL
+//! from queries/; the baselines do not read it.
+//!
+//! Each learning policy is in three parts: its evidence (the rows its query returns, read once
+//! through [`evidence`] and decoded into a typed value), its decision (a pure function of the
+//! evidence, the grasps tried in the visit and the RNG) and its explanation (the evidence and the
+//! decision together, what `explain` returns). `choose` is the explanation's choice, so the two
+//! cannot disagree.
 
 pub mod baseline;
+pub mod evidence;
 pub mod hybrid;
 pub mod ontology;
 pub mod thompson;
 pub mod voting;
 
-use crate::domain::{Force, Grasp, Region};
+#[cfg(test)]
+mod explain_tests;
+#[cfg(test)]
+mod test_kb;
+
+pub use evidence::{force_of, region_of};
+
+use crate::domain::Grasp;
 use crate::error::Error;
-use crate::store::{KnowledgeStore, StoreError};
-use oxigraph::model::{NamedNode, Term};
-use oxigraph::sparql::QuerySolution;
+use crate::store::KnowledgeStore;
+use oxigraph::model::NamedNode;
 use rand::rngs::StdRng;
 
 /// The object as the policy perceives it.
@@ -53,60 +66,19 @@ pub trait Policy: Send {
     fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error>;
 }
 
-/// The region a grasping-ontology individual stands for.
-pub fn region_of(term: &Term) -> Option<Region> {
-    let Term::NamedNode(node) = term else {
-        return None;
-    };
-    Region::ALL
-        .into_iter()
-        .find(|r| crate::ontology::vocab::region_individual(*r) == *node)
-}
-
-/// The force a grasping-ontology individual stands for.
-pub fn force_of(term: &Term) -> Option<Force> {
-    let Term::NamedNode(node) = term else {
-        return None;
-    };
-    Force::ALL
-        .into_iter()
-        .find(|f| crate::ontology::vocab::force_individual(*f) == *node)
-}
-
-/// The rows of a per-grasp query (votes, Thompson evidence), one per grasp, in grasp order. `row`
-/// reads a solution's other columns, given its grasp and a way to name the query in an error; an
-/// error names the query and what is wrong, so an edited query that lost a grasp, repeated one or
-/// lost a column says so.
-pub(crate) fn rows_by_grasp<T>(
-    source_name: &str,
-    solutions: &[QuerySolution],
-    mut row: impl FnMut(Grasp, &QuerySolution, &dyn Fn(String) -> StoreError) -> Result<T, StoreError>,
-) -> Result<Vec<T>, StoreError> {
-    let unexpected = |message: String| StoreError::UnexpectedResult {
-        source_name: source_name.to_owned(),
-        message,
-    };
-    let mut rows: Vec<Option<T>> = Grasp::ALL.iter().map(|_| None).collect();
-    for solution in solutions {
-        let (Some(region), Some(force)) = (
-            solution.get("region").and_then(region_of),
-            solution.get("force").and_then(force_of),
-        ) else {
-            return Err(unexpected(format!(
-                "expected ?region and ?force to be region and force values, found {:?} and {:?}",
-                solution.get("region").map(Term::to_string),
-                solution.get("force").map(Term::to_string)
-            )));
-        };
-        let grasp = Grasp::new(region, force);
-        let value = row(grasp, solution, &unexpected)?;
-        if rows[grasp.index()].replace(value).is_some() {
-            return Err(unexpected(format!("grasp {grasp}: more than one row")));
-        }
-    }
-    Grasp::ALL
-        .iter()
-        .zip(rows)
-        .map(|(grasp, row)| row.ok_or_else(|| unexpected(format!("no row for grasp {grasp}"))))
-        .collect()
+/// A failure of a policy's decision (an engine failure, not bad input: exit status 1).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PolicyError {
+    /// Every vote is NaN or infinite, so no grasp has the largest V.
+    #[error("{policy}: no grasp has a finite vote")]
+    NoFiniteVote {
+        /// The policy, as it names itself.
+        policy: String,
+    },
+    /// The evidence held no grasp at all.
+    #[error("{policy}: no grasp to choose from")]
+    NothingToChoose {
+        /// The policy, as it names itself.
+        policy: String,
+    },
 }

@@ -9,12 +9,13 @@
 //! each grasp's posterior with the trial's RNG and the largest θ among the grasps not yet failed in
 //! this visit is tried.
 
-use super::{Choice, Policy, Situation};
+use super::evidence::{GraspRow, rows_about, rows_by_grasp};
+use super::{Choice, Policy, PolicyError, Situation};
 use crate::domain::Grasp;
 use crate::error::Error;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query, StoreError};
-use oxigraph::model::{NamedNode, Term};
+use oxigraph::model::NamedNode;
 use oxigraph::sparql::QuerySolution;
 use rand::prelude::*;
 use rand::rngs::StdRng;
@@ -142,45 +143,44 @@ impl ThompsonPolicy {
         shape: &NamedNode,
         size: &NamedNode,
     ) -> Result<Vec<Evidence>, Error> {
-        let solutions = store.select(
-            &self.query,
-            &[
-                ("shape", shape.clone().into()),
-                ("size", size.clone().into()),
-            ],
-        )?;
-        evidence_from_solutions(&self.query.source_name, &solutions.rows).map_err(Error::from)
+        let rows = rows_about(store, &self.query, shape, size, &[])?;
+        evidence_from_solutions(&self.query.source_name, &rows).map_err(Error::from)
+    }
+
+    /// The evidence for the situation's object and the decision over it: what `choose` returns
+    /// the choice of.
+    pub fn explain(
+        &self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Explanation, Error> {
+        let object = situation.object;
+        let evidence = self.evidence(situation.store, &object.shape, &object.size)?;
+        let decision = decide(&evidence, situation.tried, rng)?;
+        Ok(Explanation { evidence, decision })
     }
 }
 
-/// The 16 rows of the evidence query, in grasp order; an error names the query and what is wrong,
-/// so an edited query that lost a grasp or a column says so.
+/// The 16 rows of the evidence query, in grasp order; the levels must be nested.
 fn evidence_from_solutions(
     source_name: &str,
     solutions: &[QuerySolution],
 ) -> Result<Vec<Evidence>, StoreError> {
-    super::rows_by_grasp(source_name, solutions, |grasp, solution, unexpected| {
-        let count = |name: &str| -> Result<u64, StoreError> {
-            match solution.get(name) {
-                Some(Term::Literal(literal)) => literal.value().parse().ok(),
-                _ => None,
-            }
-            .ok_or_else(|| unexpected(format!("grasp {grasp}: expected a count in ?{name}")))
-        };
+    rows_by_grasp(source_name, solutions, |row: &GraspRow<'_>| {
         let level = |suffix: &str| -> Result<Count, StoreError> {
             let counted = Count {
-                attempts: count(&format!("n{suffix}"))?,
-                successes: count(&format!("k{suffix}"))?,
+                attempts: row.count(&format!("n{suffix}"))?,
+                successes: row.count(&format!("k{suffix}"))?,
             };
             if counted.successes > counted.attempts {
-                return Err(unexpected(format!(
-                    "grasp {grasp}: more successes than attempts in ?k{suffix}"
+                return Err(row.unexpected(format!(
+                    "more successes than attempts in ?k{suffix}"
                 )));
             }
             Ok(counted)
         };
         let evidence = Evidence {
-            grasp,
+            grasp: row.grasp,
             g: level("G")?,
             sh: level("Sh")?,
             sz: level("Sz")?,
@@ -200,49 +200,109 @@ fn evidence_from_solutions(
             && union_fits(|c| c.successes)
             && union_fits(Count::failures))
         {
-            return Err(unexpected(format!(
-                "grasp {grasp}: the counts of G, Sh, Sz and ShSz are not nested"
-            )));
+            return Err(row.unexpected("the counts of G, Sh, Sz and ShSz are not nested"));
         }
         Ok(evidence)
     })
 }
 
+/// One grasp's draw.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Draw {
+    /// The grasp.
+    pub grasp: Grasp,
+    /// Its posterior (α, β).
+    pub posterior: (f64, f64),
+    /// The success rate drawn from it.
+    pub theta: f64,
+}
+
+/// Thompson sampling's decision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    /// Every grasp's draw, in grasp order.
+    pub draws: Vec<Draw>,
+    /// The draw taken: the largest θ among the grasps allowed.
+    pub best: Draw,
+    /// Whether grasps tried in the visit were excluded.
+    pub tried_excluded: bool,
+    /// Whether every grasp had been tried (and all were allowed again).
+    pub every_tried: bool,
+}
+
+impl Decision {
+    /// Why, for people.
+    pub fn reason(&self) -> String {
+        let note = if self.every_tried {
+            ", every grasp tried: repeats allowed"
+        } else if self.tried_excluded {
+            ", failed grasps excluded"
+        } else {
+            ""
+        };
+        let Draw {
+            theta,
+            posterior: (alpha, beta),
+            ..
+        } = self.best;
+        format!("thompson: largest θ = {theta:.3} from Beta({alpha:.2}, {beta:.2}){note}")
+    }
+}
+
 /// The decision over the evidence: one θ drawn from each grasp's posterior, in grasp order (so a
 /// choice always takes 16 Beta draws from `rng`), and the largest θ among the grasps not in
-/// `tried` (all of them once every grasp was tried); and why.
-pub fn decide(evidence: &[Evidence], tried: &[Grasp], rng: &mut StdRng) -> Result<Choice, Error> {
-    let draws: Vec<(Grasp, f64, (f64, f64))> = evidence
+/// `tried` (all of them once every grasp was tried).
+pub fn decide(evidence: &[Evidence], tried: &[Grasp], rng: &mut StdRng) -> Result<Decision, Error> {
+    let draws: Vec<Draw> = evidence
         .iter()
         .map(|e| {
-            let (alpha, beta) = e.posterior();
-            (e.grasp, sample_beta(alpha, beta, rng), (alpha, beta))
+            let posterior = e.posterior();
+            Draw {
+                grasp: e.grasp,
+                theta: sample_beta(posterior.0, posterior.1, rng),
+                posterior,
+            }
         })
         .collect();
-    let every_tried = draws.iter().all(|(grasp, ..)| tried.contains(grasp));
-    let best = draws
+    let every_tried = draws.iter().all(|draw| tried.contains(&draw.grasp));
+    let best = *draws
         .iter()
-        .filter(|(grasp, ..)| every_tried || !tried.contains(grasp))
-        .fold(None, |best: Option<&(Grasp, f64, (f64, f64))>, draw| {
+        .filter(|draw| every_tried || !tried.contains(&draw.grasp))
+        .fold(None, |best: Option<&Draw>, draw| {
             // Ties between continuous draws have probability zero; the first is kept.
             match best {
-                Some(b) if b.1 >= draw.1 => Some(b),
+                Some(b) if b.theta >= draw.theta => Some(b),
                 _ => Some(draw),
             }
         })
-        .ok_or_else(|| Error::Invalid("thompson: no grasp to choose from".to_owned()))?;
-    let (grasp, theta, (alpha, beta)) = *best;
-    let note = if every_tried {
-        ", every grasp tried: repeats allowed"
-    } else if tried.is_empty() {
-        ""
-    } else {
-        ", failed grasps excluded"
-    };
-    Ok(Choice {
-        grasp,
-        reason: format!("thompson: largest θ = {theta:.3} from Beta({alpha:.2}, {beta:.2}){note}"),
+        .ok_or_else(|| PolicyError::NothingToChoose {
+            policy: "thompson".to_owned(),
+        })?;
+    Ok(Decision {
+        draws,
+        best,
+        tried_excluded: !tried.is_empty(),
+        every_tried,
     })
+}
+
+/// What the Thompson policy read and decided for one choice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explanation {
+    /// Each grasp's counts, in grasp order.
+    pub evidence: Vec<Evidence>,
+    /// The draws and the one taken.
+    pub decision: Decision,
+}
+
+impl Explanation {
+    /// The choice the policy makes.
+    pub fn choice(&self) -> Choice {
+        Choice {
+            grasp: self.decision.best.grasp,
+            reason: self.decision.reason(),
+        }
+    }
 }
 
 impl Policy for ThompsonPolicy {
@@ -251,12 +311,7 @@ impl Policy for ThompsonPolicy {
     }
 
     fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
-        let evidence = self.evidence(
-            situation.store,
-            &situation.object.shape,
-            &situation.object.size,
-        )?;
-        decide(&evidence, situation.tried, rng)
+        Ok(self.explain(situation, rng)?.choice())
     }
 }
 
@@ -414,7 +469,7 @@ mod tests {
         let rows = evidence(&kb, "cylinder", "small");
         let mut rng = StdRng::seed_from_u64(11);
         let picks = (0..200)
-            .filter(|_| decide(&rows, &[], &mut rng).unwrap().grasp == TOP_MEDIUM)
+            .filter(|_| decide(&rows, &[], &mut rng).unwrap().best.grasp == TOP_MEDIUM)
             .count();
         // Beta(5, 1) against fifteen Beta(1, 2): top/medium wins 66 % of the draws (by
         // quadrature), against 1 in 16 without evidence; ±5 standard deviations.
@@ -423,12 +478,12 @@ mod tests {
             "top/medium picked {picks} of 200"
         );
         for _ in 0..50 {
-            let choice = decide(&rows, &[TOP_MEDIUM], &mut rng).unwrap();
-            assert_ne!(choice.grasp, TOP_MEDIUM);
-            assert!(choice.reason.contains("failed grasps excluded"));
+            let decision = decide(&rows, &[TOP_MEDIUM], &mut rng).unwrap();
+            assert_ne!(decision.best.grasp, TOP_MEDIUM);
+            assert!(decision.reason().contains("failed grasps excluded"));
         }
         let all = decide(&rows, &Grasp::ALL, &mut rng).unwrap();
-        assert!(all.reason.contains("every grasp tried"), "{}", all.reason);
+        assert!(all.reason().contains("every grasp tried"), "{}", all.reason());
     }
 
     #[test]
