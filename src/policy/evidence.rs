@@ -44,7 +44,10 @@ pub(crate) fn rows_about(
     size: &NamedNode,
     more: &[(&str, Term)],
 ) -> Result<Vec<QuerySolution>, Error> {
-    let mut bindings = vec![("shape", shape.clone().into()), ("size", size.clone().into())];
+    let mut bindings = vec![
+        ("shape", shape.clone().into()),
+        ("size", size.clone().into()),
+    ];
     bindings.extend(more.iter().cloned());
     Ok(store.select(query, &bindings)?.rows)
 }
@@ -175,14 +178,23 @@ mod tests {
             .rev()
             .map(|g| grasp_solution(*g, &g.index().to_string()))
             .collect();
-        assert_eq!(decode_all(&solutions).unwrap(), (0..16).collect::<Vec<u64>>());
+        assert_eq!(
+            decode_all(&solutions).unwrap(),
+            (0..16).collect::<Vec<u64>>()
+        );
         solutions.pop();
         let missing = decode_all(&solutions).unwrap_err();
-        assert!(missing.contains("no row for grasp bottom/none"), "{missing}");
+        assert!(
+            missing.contains("no row for grasp bottom/none"),
+            "{missing}"
+        );
         solutions.push(grasp_solution(Grasp::ALL[0], "0"));
         solutions.push(grasp_solution(Grasp::ALL[0], "0"));
         let twice = decode_all(&solutions).unwrap_err();
-        assert!(twice.contains("grasp bottom/none: more than one row"), "{twice}");
+        assert!(
+            twice.contains("grasp bottom/none: more than one row"),
+            "{twice}"
+        );
         solutions.pop();
         solutions[0] = grasp_solution(Grasp::ALL[15], "x");
         let bad = decode_all(&solutions).unwrap_err();

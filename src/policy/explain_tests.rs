@@ -56,7 +56,10 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
             Box::new(move |situation, rng| {
                 let e = explainer.explain(situation, rng)?;
                 let (step, candidates) = ontology::plan(&e.evidence, literal);
-                assert_eq!((step, &candidates), (e.decision.step, &e.decision.candidates));
+                assert_eq!(
+                    (step, &candidates),
+                    (e.decision.step, &e.decision.candidates)
+                );
                 assert!(candidates.contains(&e.decision.grasp));
                 Ok(e.choice())
             }),
@@ -91,7 +94,9 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
                 let e = explainer.explain(situation, rng)?;
                 let step = hybrid::plan(&e.evidence, &e.diagnosis, situation.tried, e.switch);
                 let planned = match &step {
-                    hybrid::Step::Known(c) | hybrid::Step::Rules(_, c) | hybrid::Step::Votes(c) => c,
+                    hybrid::Step::Known(c) | hybrid::Step::Rules(_, c) | hybrid::Step::Votes(c) => {
+                        c
+                    }
                 };
                 assert_eq!(planned, e.decision.candidates());
                 assert!(planned.contains(&e.decision.grasp()));

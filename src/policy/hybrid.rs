@@ -205,7 +205,9 @@ pub fn plan(evidence: &Evidence, diagnosis: &Diagnosis, tried: &[Grasp], switch:
 
 /// One grasp drawn uniformly from a branch's candidates (one draw from `rng`).
 fn draw(candidates: &[Grasp], rng: &mut StdRng) -> Grasp {
-    *candidates.choose(rng).expect("plan never gives no candidate")
+    *candidates
+        .choose(rng)
+        .expect("plan never gives no candidate")
 }
 
 /// The largest V of Eq. 1 among the candidates, ties at random.
@@ -345,13 +347,7 @@ mod tests {
     }
 
     fn kb(attempts: &[(&str, &str, Grasp, Outcome)]) -> KnowledgeStore {
-        let (store, mut writer) = crate::knowledge::empty_for_tests();
-        for (shape, size, grasp, outcome) in attempts {
-            writer
-                .record(&store, &grasping(shape), &grasping(size), *grasp, *outcome)
-                .unwrap();
-        }
-        store
+        crate::policy::test_kb::Kb::with(attempts).store
     }
 
     fn policy() -> HybridPolicy {

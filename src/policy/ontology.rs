@@ -213,7 +213,9 @@ pub struct Decision {
 /// (one draw from `rng`).
 pub fn decide(evidence: &Evidence, literal: bool, rng: &mut StdRng) -> Decision {
     let (step, candidates) = plan(evidence, literal);
-    let grasp = *candidates.choose(rng).expect("plan never gives no candidate");
+    let grasp = *candidates
+        .choose(rng)
+        .expect("plan never gives no candidate");
     Decision {
         step,
         candidates,
@@ -334,10 +336,7 @@ mod tests {
         evidence.shape.insert(g(Region::Top, Force::Small));
         evidence.size.insert(g(Region::Top, Force::Small));
         evidence.size.insert(g(Region::Above, Force::Large));
-        assert_eq!(
-            plan(&evidence, false).1,
-            vec![g(Region::Top, Force::Small)]
-        );
+        assert_eq!(plan(&evidence, false).1, vec![g(Region::Top, Force::Small)]);
         evidence.size.remove(&g(Region::Top, Force::Small));
         assert_eq!(
             plan(&evidence, false).1,
@@ -379,10 +378,7 @@ mod tests {
         );
         let mut rng = StdRng::seed_from_u64(2);
         let decision = decide(&evidence, false, &mut rng);
-        let explanation = Explanation {
-            evidence,
-            decision,
-        };
+        let explanation = Explanation { evidence, decision };
         assert_eq!(
             explanation.choice().reason,
             "every grasp failed: random (16 candidate(s))"
@@ -399,9 +395,6 @@ mod tests {
             Some((Rung::Shape, vec![g(Region::Middle, Force::Small)]))
         );
         evidence.known.insert(g(Region::Top, Force::Large));
-        assert_eq!(
-            cascade(&evidence, |g| g.force != Force::Large, false),
-            None
-        );
+        assert_eq!(cascade(&evidence, |g| g.force != Force::Large, false), None);
     }
 }

@@ -173,9 +173,7 @@ fn evidence_from_solutions(
                 successes: row.count(&format!("k{suffix}"))?,
             };
             if counted.successes > counted.attempts {
-                return Err(row.unexpected(format!(
-                    "more successes than attempts in ?k{suffix}"
-                )));
+                return Err(row.unexpected(format!("more successes than attempts in ?k{suffix}")));
             }
             Ok(counted)
         };
@@ -318,20 +316,12 @@ impl Policy for ThompsonPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::{Force, Outcome, Region};
-    use crate::knowledge::KnowledgeWriter;
+    use crate::domain::Outcome;
     use crate::ontology::vocab::grasping;
     use crate::policy::Perceived;
     use rand::SeedableRng;
 
-    const TOP_MEDIUM: Grasp = Grasp {
-        region: Region::Top,
-        force: Force::Medium,
-    };
-    const BOTTOM_LARGE: Grasp = Grasp {
-        region: Region::Bottom,
-        force: Force::Large,
-    };
+    use crate::policy::test_kb::{BOTTOM_LARGE, TOP_MEDIUM};
 
     struct Kb {
         store: KnowledgeStore,
@@ -340,15 +330,8 @@ mod tests {
 
     /// A knowledge base holding the attempts (shape, size, grasp, outcome).
     fn kb(attempts: &[(&str, &str, Grasp, Outcome)]) -> Kb {
-        let (store, mut writer): (KnowledgeStore, KnowledgeWriter) =
-            crate::knowledge::empty_for_tests();
-        for (shape, size, grasp, outcome) in attempts {
-            writer
-                .record(&store, &grasping(shape), &grasping(size), *grasp, *outcome)
-                .unwrap();
-        }
         Kb {
-            store,
+            store: crate::policy::test_kb::Kb::with(attempts).store,
             policy: ThompsonPolicy::new(&QuerySource::embedded()).unwrap(),
         }
     }
@@ -483,7 +466,11 @@ mod tests {
             assert!(decision.reason().contains("failed grasps excluded"));
         }
         let all = decide(&rows, &Grasp::ALL, &mut rng).unwrap();
-        assert!(all.reason().contains("every grasp tried"), "{}", all.reason());
+        assert!(
+            all.reason().contains("every grasp tried"),
+            "{}",
+            all.reason()
+        );
     }
 
     #[test]

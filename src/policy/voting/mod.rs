@@ -380,7 +380,11 @@ mod tests {
         // Every grasp tried: repeats are allowed again rather than nothing chosen.
         let all = decide(&rows, Terms::EQ1, Ties::First, true, &Grasp::ALL, &mut rng).unwrap();
         assert_eq!(all.grasp, TOP_MEDIUM);
-        assert!(all.reason().contains("every grasp tried"), "{}", all.reason());
+        assert!(
+            all.reason().contains("every grasp tried"),
+            "{}",
+            all.reason()
+        );
     }
 
     #[test]
@@ -402,7 +406,6 @@ mod tests {
         let policy = voting_policy(&kb, terms("Sh+Sz"), Ties::First, true);
         assert_eq!(policy.name(), "voting Sh+Sz (ties first, no repeat)");
     }
-
 
     #[test]
     fn a_table_without_a_finite_vote_is_an_engine_failure() {

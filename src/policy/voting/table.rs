@@ -52,8 +52,8 @@ pub fn vote_number(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::test_kb::{Kb, TOP_MEDIUM};
     use crate::ontology::vocab::grasping;
+    use crate::policy::test_kb::{Kb, TOP_MEDIUM};
     use crate::policy::voting::VoteQuery;
 
     #[test]

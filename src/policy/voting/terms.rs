@@ -199,5 +199,4 @@ mod tests {
         assert_eq!("First".parse::<Ties>().unwrap(), Ties::First);
         assert!("coin".parse::<Ties>().is_err());
     }
-
 }

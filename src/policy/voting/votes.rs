@@ -260,7 +260,6 @@ mod tests {
         }
     }
 
-
     #[test]
     fn by_hand_without_bindings_only_g_sees_attempts() {
         let kb = Kb::paper_like();
@@ -289,5 +288,4 @@ mod tests {
         let by_hand = rows_from_solutions("edited votes.rq", &solutions.rows).unwrap();
         assert_eq!(by_hand, votes(&kb, terms("G+Sz+ShSz"), "box", "medium"));
     }
-
 }
