@@ -506,4 +506,11 @@ mod tests {
         assert_ne!(first, run(22));
         assert_eq!(kb.policy.name(), "thompson");
     }
+
+    #[test]
+    fn no_evidence_row_is_an_engine_failure() {
+        let error = decide(&[], &[], &mut StdRng::seed_from_u64(1)).unwrap_err();
+        assert_eq!(error.to_string(), "thompson: no grasp to choose from");
+        assert!(!error.is_bad_input());
+    }
 }
