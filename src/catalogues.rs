@@ -140,6 +140,24 @@ pub fn objects_of_document(all: &Catalogue, document: &Document) -> Catalogue {
     }
 }
 
+/// Why a file given as a catalogue of objects cannot be visited.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum VisitError {
+    /// The file is not one of the ontology files loaded.
+    #[error("{path}: not among the loaded ontology files")]
+    NotLoaded {
+        /// The file.
+        path: String,
+    },
+    /// The file describes no object.
+    #[error("{path}: no object: expected individuals of a subclass of g:ObjectType to visit")]
+    NoObject {
+        /// The file.
+        path: String,
+    },
+}
+
 /// The objects of the catalogue file `path` among the loaded documents (the file must be one of
 /// them and describe at least one object).
 pub fn objects_of_file(
@@ -152,18 +170,15 @@ pub fn objects_of_file(
     let document = documents
         .iter()
         .find(|d| d.path.as_deref().is_some_and(|p| key(p) == wanted))
-        .ok_or_else(|| {
-            Error::Invalid(format!(
-                "{}: not among the loaded ontology files",
-                path.display()
-            ))
+        .ok_or_else(|| VisitError::NotLoaded {
+            path: path.display().to_string(),
         })?;
     let objects = objects_of_document(all, document);
     if objects.objects.is_empty() {
-        return Err(Error::Invalid(format!(
-            "{}: no object: expected individuals of a subclass of g:ObjectType to visit",
-            path.display()
-        )));
+        return Err(VisitError::NoObject {
+            path: path.display().to_string(),
+        }
+        .into());
     }
     Ok(objects)
 }

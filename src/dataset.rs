@@ -1,9 +1,9 @@
 //! The training set: every catalogue object × 16 grasps, simulated (144 episodes for the lab), as
 //! the CSV of the design, as triples of the ontology, and as the outcome table experiments read.
 
-use crate::catalogue::Catalogue;
+use crate::catalogue::{Catalogue, CatalogueError};
 use crate::domain::{Grasp, Outcome};
-use crate::error::Error;
+use crate::error::{EngineError, Error};
 use crate::experiment::OutcomeTable;
 use crate::ontology::vocab::local_name;
 use crate::simulation::{self, Episode, EpisodeConfig};
@@ -37,11 +37,9 @@ impl Dataset {
         let instances = simulation::simulate_all(&models, config)
             .into_iter()
             .map(|(object, grasp, episode)| {
-                let episode = episode.map_err(|e| {
-                    Error::Invalid(format!(
-                        "object <{}>: {e}",
-                        catalogue.objects[object].iri.as_str()
-                    ))
+                let episode = episode.map_err(|e| CatalogueError {
+                    iri: catalogue.objects[object].iri.as_str().to_owned(),
+                    message: e.to_string(),
                 })?;
                 Ok(Instance {
                     object,
@@ -70,7 +68,10 @@ impl Dataset {
     /// and, after those, `steps,cause`.
     pub fn to_csv(&self, catalogue: &Catalogue) -> Result<Vec<u8>, Error> {
         let mut writer = csv::Writer::from_writer(Vec::new());
-        let csv_error = |e: csv::Error| Error::Invalid(format!("dataset CSV: {e}"));
+        let csv_error = |e: csv::Error| EngineError::Csv {
+            what: "dataset",
+            message: e.to_string(),
+        };
         writer
             .write_record([
                 "object",
@@ -116,9 +117,13 @@ impl Dataset {
                 ])
                 .map_err(csv_error)?;
         }
-        writer
-            .into_inner()
-            .map_err(|e| Error::Invalid(format!("dataset CSV: {e}")))
+        writer.into_inner().map_err(|e| {
+            EngineError::Csv {
+                what: "dataset",
+                message: e.to_string(),
+            }
+            .into()
+        })
     }
 
     /// A table of outcomes, one line per object, for people.

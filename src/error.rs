@@ -28,7 +28,25 @@ pub enum Error {
     /// A name (object, region, force, hand) is not known.
     #[error(transparent)]
     UnknownName(#[from] UnknownName),
-    /// Invalid input of another kind, described.
+    /// A file given as a catalogue of objects cannot be visited.
+    #[error(transparent)]
+    Visit(#[from] crate::catalogues::VisitError),
+    /// A setting's value is outside what it may be. The message names the setting as the library
+    /// knows it ("noise level"); the command line names its flag instead.
+    #[error("{} {value}: expected {expected}", setting.name())]
+    BadValue {
+        /// Which setting.
+        setting: Setting,
+        /// The value given, as given.
+        value: String,
+        /// What it may be.
+        expected: String,
+    },
+    /// The engine failed: not the input's fault.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+    /// Described in words only: left for the policies' two impossible states (no grasp to
+    /// choose), until they name theirs as an [`EngineError`]; counted as an engine failure.
     #[error("{0}")]
     Invalid(String),
     /// A file could not be written.
@@ -50,7 +68,9 @@ impl Error {
             | Error::Table(_)
             | Error::Hand(_)
             | Error::UnknownName(_)
-            | Error::Invalid(_) => true,
+            | Error::Visit(_)
+            | Error::BadValue { .. } => true,
+            Error::Engine(_) | Error::Invalid(_) => false,
             Error::Write { .. } => true,
             Error::Store(error) => matches!(
                 error,
@@ -62,6 +82,74 @@ impl Error {
             ),
         }
     }
+}
+
+/// A setting of a run that the library checks, as it names it in messages. The command line
+/// maps each to the flag that sets it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Setting {
+    /// The noise level of the world (0 to 3).
+    NoiseLevel,
+    /// Noisy episodes simulated per object and grasp.
+    Episodes,
+}
+
+impl Setting {
+    /// The setting's name in the library's messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::NoiseLevel => "noise level",
+            Setting::Episodes => "episodes per grasp",
+        }
+    }
+}
+
+/// A failure of the engine itself (exit status 1): a worker, a chart or an encoder failing, or a
+/// state the engine's own callers should never reach.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EngineError {
+    /// A worker thread could not build its runner, after the same build had succeeded once.
+    #[error("a worker failed to start: {message}")]
+    Worker {
+        /// The worker's error.
+        message: String,
+    },
+    /// A protocol's block reaches past the objects perceived.
+    #[error("protocol block {start}..{end} is beyond the {perceived} objects perceived")]
+    BlockBeyondObjects {
+        /// The block's first position.
+        start: usize,
+        /// One past its last position.
+        end: usize,
+        /// How many objects were perceived.
+        perceived: usize,
+    },
+    /// A transfer was asked of a protocol with no blocks.
+    #[error("a transfer needs at least one block of objects")]
+    EmptyProtocol,
+    /// A figure's curve runs on an outcome table, and none was given.
+    #[error("figure curve '{curve}' needs an outcome table, and none was given")]
+    NoTable {
+        /// The curve's label.
+        curve: String,
+    },
+    /// A chart could not be drawn.
+    #[error("{figure}: cannot draw the chart: {message}")]
+    Chart {
+        /// The figure's name.
+        figure: String,
+        /// The drawing backend's error.
+        message: String,
+    },
+    /// A CSV could not be encoded.
+    #[error("{what} CSV: {message}")]
+    Csv {
+        /// Which CSV.
+        what: &'static str,
+        /// The encoder's error.
+        message: String,
+    },
 }
 
 /// Write a file atomically: to a temporary file beside it, then renamed over it, so a killed run
@@ -119,6 +207,28 @@ fn without_temporary_path(error: std::io::Error) -> std::io::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn engine_failures_are_not_bad_input_and_name_no_flag() {
+        let engine = Error::from(EngineError::NoTable {
+            curve: "table".to_owned(),
+        });
+        assert!(!engine.is_bad_input());
+        assert_eq!(
+            engine.to_string(),
+            "figure curve 'table' needs an outcome table, and none was given"
+        );
+        let value = Error::BadValue {
+            setting: Setting::Episodes,
+            value: "0".to_owned(),
+            expected: "at least 1".to_owned(),
+        };
+        assert!(value.is_bad_input());
+        assert_eq!(
+            value.to_string(),
+            "episodes per grasp 0: expected at least 1"
+        );
+    }
 
     #[test]
     fn a_failed_output_leaves_none_of_a_commands_files() {

@@ -8,7 +8,7 @@
 //!   lab's small, medium and large bottles are 0.87, 1.73 and 2.51 l, each about 1.5-2 times the
 //!   one before. Ties go to the first reference in catalogue order.
 
-use crate::catalogue::{Catalogue, CatalogueObject, ShapeKind};
+use crate::catalogue::{Catalogue, CatalogueError, CatalogueObject, ShapeKind};
 use crate::error::Error;
 use crate::ontology::vocab::local_name;
 use crate::store::queries::QuerySource;
@@ -71,9 +71,13 @@ pub fn rule(
     references: &Catalogue,
 ) -> Result<Ruling, Error> {
     let iri = object.iri.as_str();
+    let refused = |message: String| CatalogueError {
+        iri: iri.to_owned(),
+        message,
+    };
     let shape = shape_of_cross_section(cross_section).ok_or_else(|| {
-        Error::Invalid(format!(
-            "object <{iri}>: g:crossSection \"{cross_section}\": expected \"round\", \"rectangular\" or \"irregular\""
+        refused(format!(
+            "g:crossSection \"{cross_section}\": expected \"round\", \"rectangular\" or \"irregular\""
         ))
     })?;
     let volume = bounding_volume(object)?;
@@ -88,8 +92,8 @@ pub fn rule(
         }
     }
     let (_, reference) = nearest.ok_or_else(|| {
-        Error::Invalid(format!(
-            "object <{iri}>: no reference object of shape {shape:?} to take a size from"
+        refused(format!(
+            "no reference object of shape {shape:?} to take a size from"
         ))
     })?;
     Ok(Ruling {

@@ -2,9 +2,10 @@
 
 use super::args::{ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, VotingArgs, WorldArgs};
 use super::outputs::{inferred_bytes, knowledge_bytes, write_outputs};
-use super::{options, print, worlds};
+use super::{CliError, options, print, worlds};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
+use afford::catalogue::CatalogueError;
 use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
 use afford::domain::{Force, Grasp, Region};
@@ -66,7 +67,7 @@ pub fn simulate(
     render: Option<&Path>,
     world: &WorldArgs,
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     let region: Region = region.parse()?;
     let force: Force = force.parse()?;
     let session = Session::open(&options(inputs, &[]))?;
@@ -76,8 +77,13 @@ pub fn simulate(
     let hand = session.hands.select(world.hand.hand.as_deref())?;
     let mut config = episode_config(world, &hand);
     config.record_frames = render.is_some();
-    let episode = simulation::simulate(&model, Grasp::new(region, force), &config)
-        .map_err(|e| Error::Invalid(format!("object <{}>: {e}", entry.iri.as_str())))?;
+    let episode =
+        simulation::simulate(&model, Grasp::new(region, force), &config).map_err(|e| {
+            CatalogueError {
+                iri: entry.iri.as_str().to_owned(),
+                message: e.to_string(),
+            }
+        })?;
     let out = format!(
         "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {:.2} N per finger\noutcome        {}\ncause          {}\nlift height    {:.4} m\nslip           {:.4} m\npeak force     {:.2} N\nsteps          {}\n",
         hand.id,
@@ -104,7 +110,7 @@ pub fn dataset(
     world: &WorldArgs,
     objects: &ObjectsArgs,
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     let session = super::visit::session_visiting(inputs, objects)?;
     if let Some(path) = outcomes {
         let table = worlds::read_table(&session, path)?;
@@ -155,7 +161,7 @@ pub fn dataset(
         }
         outputs.push((path, knowledge_bytes(&store, path)?));
     }
-    write_outputs(&outputs)
+    Ok(write_outputs(&outputs)?)
 }
 
 pub struct ExperimentArgs {
@@ -188,10 +194,7 @@ fn approach_of(arg: ApproachArg) -> Approach {
 }
 
 pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, Error> {
-    let terms: Terms = voting
-        .terms
-        .parse()
-        .map_err(|e| Error::Invalid(format!("--terms: {e}")))?;
+    let terms: Terms = voting.terms.parse()?;
     let ties: Ties = voting.ties.parse()?;
     Ok(PolicyOptions {
         literal,
@@ -209,7 +212,7 @@ pub fn vote(
     seed: u64,
     outcomes: Option<&Path>,
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     use afford::policy::voting::{VotingPolicy, vote_table_text};
     use afford::policy::{Perceived, Policy, Situation};
     let voting_options = policy_options(false, voting)?;
@@ -254,13 +257,14 @@ pub fn figures(
     objects: &ObjectsArgs,
     hand: Option<&str>,
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     use afford::figures::WorldKey;
     let (trials, seed, cap) = (protocol.trials, protocol.seed, protocol.cap);
     if trials == 0 || cap == 0 || episodes == 0 {
-        return Err(Error::Invalid(
-            "figures: --trials, --cap and --episodes must be at least 1".to_owned(),
-        ));
+        return Err(CliError::Zero {
+            command: "figures",
+            flags: "--trials, --cap and --episodes",
+        });
     }
     let session = super::visit::session_visiting(inputs, objects)?;
     let mut given = std::collections::HashMap::new();
@@ -302,11 +306,12 @@ pub fn figures(
     Ok(())
 }
 
-pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
+pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
     if args.trials == 0 || args.cap == 0 {
-        return Err(Error::Invalid(
-            "experiment: --trials and --cap must be at least 1".to_owned(),
-        ));
+        return Err(CliError::Zero {
+            command: "experiment",
+            flags: "--trials and --cap",
+        });
     }
     let level = world::parse_noise_level(&args.noise.noise)?;
     let session = Session::open(&SessionOptions {
@@ -318,9 +323,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         experiment::Protocol::new(session.visits.iter().map(|(_, r)| r.clone()).collect());
     let transfer = protocol.blocks.len() > 1;
     if transfer && args.outcomes.is_some() {
-        return Err(Error::Invalid(
-            "--outcomes with --train/--test: a table's objects are one catalogue".to_owned(),
-        ));
+        return Err(CliError::OutcomesWithTransfer);
     }
     let hand = session.hands.select(args.hand.as_deref())?;
     let options = PolicyOptions {
@@ -336,7 +339,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
-        .map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
+        .map_err(|error| CliError::Threads { error })?;
     let visits = pool.install(|| {
         worlds::visits(
             &session,
@@ -463,7 +466,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             outputs.push((path, inferred_bytes(&runner.store, path)?));
         }
     }
-    write_outputs(&outputs)
+    Ok(write_outputs(&outputs)?)
 }
 
 /// Which objects' visits ended at the cap without a success, so a user sees an unliftable object.

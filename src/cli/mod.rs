@@ -2,24 +2,25 @@
 
 pub mod args;
 mod commands;
+mod error;
 mod explain;
 mod outputs;
 mod visit;
 mod worlds;
 
-use afford::Error;
 use afford::ontology::check;
 use afford::session::{Session, SessionOptions};
 use afford::store::queries::{self, QuerySource};
 use afford::store::results::{OutputFormat, write_answer};
 use afford::store::{Graph, Query};
 use args::{Cli, Command, Format, Inputs};
+pub use error::CliError;
 use oxigraph::io::RdfFormat;
 use std::io::Write;
 use std::path::Path;
 
 /// Run a parsed command line; the exit status comes from the error's kind.
-pub fn run(cli: Cli) -> Result<(), Error> {
+pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Check { paths } => run_check(&paths),
         Command::Query {
@@ -139,7 +140,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 outcomes: outcomes.as_deref(),
             },
             &inputs,
-        ),
+        )
+        .map_err(CliError::from),
         Command::Figures {
             out_dir,
             protocol,
@@ -176,7 +178,7 @@ pub(crate) fn print(bytes: &[u8]) {
     let _ = stdout.flush();
 }
 
-fn run_check(paths: &[std::path::PathBuf]) -> Result<(), Error> {
+fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
     let session = Session::open(&SessionOptions {
         ontology: paths.to_vec(),
         ..SessionOptions::default()
@@ -216,10 +218,9 @@ fn run_check(paths: &[std::path::PathBuf]) -> Result<(), Error> {
         for problem in &report.problems {
             eprintln!("afford: {problem}");
         }
-        Err(Error::Invalid(format!(
-            "check found {} problem(s)",
-            report.problems.len()
-        )))
+        Err(CliError::CheckFailed {
+            problems: report.problems.len(),
+        })
     }
 }
 
@@ -230,7 +231,7 @@ fn run_query(
     format: Format,
     list: bool,
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     if list {
         let source = inputs
             .queries
@@ -252,17 +253,13 @@ fn run_query(
         (Some(path), None) => queries::read_named(&path.display().to_string())?,
         (None, Some(text)) => ("-e".to_owned(), text.to_owned()),
         _ => {
-            return Err(Error::Invalid(
-                "query: expected a query file or -e TEXT".to_owned(),
-            ));
+            return Err(CliError::NoQuery);
         }
     };
     // Parse first: a syntax error is reported before any file is loaded.
     let query = Query::parse(&name, &text).map_err(|error| {
         if looks_like_update(&text) {
-            Error::Invalid(format!(
-                "{name}: this is a SPARQL update; afford query is read-only (expected SELECT, ASK, CONSTRUCT or DESCRIBE)"
-            ))
+            CliError::UpdateAsQuery { name: name.clone() }
         } else {
             error.into()
         }
@@ -291,16 +288,15 @@ fn run_export(
     data: &[std::path::PathBuf],
     graphs: &[Graph],
     inputs: &Inputs,
-) -> Result<(), Error> {
+) -> Result<(), CliError> {
     let format = match out.extension().and_then(|e| e.to_str()) {
         Some("ttl") => RdfFormat::Turtle,
         Some("nt") => RdfFormat::NTriples,
         Some("owl") | Some("rdf") | Some("xml") => RdfFormat::RdfXml,
         _ => {
-            return Err(Error::Invalid(format!(
-                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML)",
-                out.display()
-            )));
+            return Err(CliError::ExportFormat {
+                path: out.to_path_buf(),
+            });
         }
     };
     let session = Session::open(&options(inputs, data))?;

@@ -1,6 +1,7 @@
 //! The world a command runs in, from its flags: the simulated catalogue (nominal or noisy) or an
 //! outcome table; and how hard a world is, printed.
 
+use super::CliError;
 use afford::Error;
 use afford::domain::Grasp;
 use afford::experiment::Visits;
@@ -26,14 +27,13 @@ pub fn visits(
     level: u8,
     episodes: usize,
     seed: u64,
-) -> Result<Visits, Error> {
+) -> Result<Visits, CliError> {
     if let Some(path) = outcomes {
         if level > 0 {
-            return Err(Error::Invalid(format!(
-                "--outcomes {} with --noise {level}: an outcome table is its own world \
-                 (give it a p_success column for uncertain outcomes)",
-                path.display()
-            )));
+            return Err(CliError::OutcomesWithNoise {
+                path: path.to_path_buf(),
+                level,
+            });
         }
         return Ok(Visits::table(read_table(session, path)?));
     }

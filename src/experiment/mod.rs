@@ -266,10 +266,11 @@ pub fn perceive_catalogue(catalogue: &Catalogue) -> Result<Vec<Perceived>, Error
         .map(|(index, object)| {
             object.shape_kind()?;
             let (Some(shape), Some(size)) = (object.shape.clone(), object.size.clone()) else {
-                return Err(Error::Invalid(format!(
-                    "object <{}>: expected a shape and a size",
-                    object.iri.as_str()
-                )));
+                return Err(crate::catalogue::CatalogueError {
+                    iri: object.iri.as_str().to_owned(),
+                    message: "expected a shape and a size".to_owned(),
+                }
+                .into());
             };
             Ok(Perceived { index, shape, size })
         })
@@ -306,10 +307,12 @@ where
     F: Fn() -> Result<TrialRunner<'a>, Error> + Sync,
 {
     if let Some(block) = protocol.blocks.iter().find(|b| b.end > perceived.len()) {
-        return Err(Error::Invalid(format!(
-            "protocol block {block:?} is beyond the {} objects perceived",
-            perceived.len()
-        )));
+        return Err(crate::error::EngineError::BlockBeyondObjects {
+            start: block.start,
+            end: block.end,
+            perceived: perceived.len(),
+        }
+        .into());
     }
     let orders = protocol.orders(config.trials, config.seed);
     let name = make_runner()?.policy.name();
@@ -319,7 +322,9 @@ where
         .map_init(
             || make_runner().map_err(|e| e.to_string()),
             |runner, (index, order)| {
-                let runner = runner.as_mut().map_err(|e| Error::Invalid(e.clone()))?;
+                let runner = runner
+                    .as_mut()
+                    .map_err(|e| crate::error::EngineError::Worker { message: e.clone() })?;
                 let mut rng = StdRng::seed_from_u64(trial_seed(config.seed, index as u64));
                 let record = runner.run(perceived, world, order, config.cap, &mut rng)?;
                 progress();

@@ -136,7 +136,7 @@ where
         .blocks
         .len()
         .checked_sub(1)
-        .ok_or_else(|| Error::Invalid("a transfer needs at least one block".to_owned()))?;
+        .ok_or(crate::error::EngineError::EmptyProtocol)?;
     let transfer = run_protocol(config, protocol, perceived, world, &make_runner, progress)?;
     let alone = run_protocol(
         config,

@@ -32,9 +32,7 @@ pub const MAX_NOISE_LEVEL: u8 = 3;
 /// (15 mm, 15°, 30 %) is a poor one, and already more than the pads' 15 mm pre-shape margin.
 pub fn noise_level(level: u8) -> Result<Noise, Error> {
     if level > MAX_NOISE_LEVEL {
-        return Err(Error::Invalid(format!(
-            "--noise {level}: expected a level from 0 (nominal) to {MAX_NOISE_LEVEL}"
-        )));
+        return Err(noise_refused(&level.to_string()));
     }
     let scale = f64::from(level);
     Ok(Noise {
@@ -44,17 +42,21 @@ pub fn noise_level(level: u8) -> Result<Noise, Error> {
     })
 }
 
-/// A `--noise` argument: a level from 0 to [`MAX_NOISE_LEVEL`].
+fn noise_refused(value: &str) -> Error {
+    Error::BadValue {
+        setting: crate::error::Setting::NoiseLevel,
+        value: value.to_owned(),
+        expected: format!("a level from 0 (nominal) to {MAX_NOISE_LEVEL}"),
+    }
+}
+
+/// A noise level as text (a `--noise` argument): a level from 0 to [`MAX_NOISE_LEVEL`].
 pub fn parse_noise_level(text: &str) -> Result<u8, Error> {
     text.trim()
         .parse::<u8>()
         .ok()
         .filter(|level| *level <= MAX_NOISE_LEVEL)
-        .ok_or_else(|| {
-            Error::Invalid(format!(
-                "--noise {text}: expected a level from 0 (nominal) to {MAX_NOISE_LEVEL}"
-            ))
-        })
+        .ok_or_else(|| noise_refused(text))
 }
 
 /// Noisy episodes simulated per object and grasp unless told otherwise.
@@ -90,9 +92,11 @@ impl EpisodeBank {
         episodes: usize,
     ) -> Result<Self, Error> {
         if episodes == 0 {
-            return Err(Error::Invalid(
-                "--episodes: expected at least 1 episode per grasp".to_owned(),
-            ));
+            return Err(Error::BadValue {
+                setting: crate::error::Setting::Episodes,
+                value: episodes.to_string(),
+                expected: "at least 1".to_owned(),
+            });
         }
         let models = catalogue
             .objects
@@ -118,14 +122,12 @@ impl EpisodeBank {
                 };
                 simulation::simulate(&models[object], grasp, &config)
                     .map(|episode| episode.outcome)
-                    .map_err(|e| {
-                        Error::Invalid(format!(
-                            "object <{}>: {e}",
-                            catalogue.objects[object].iri.as_str()
-                        ))
+                    .map_err(|e| crate::catalogue::CatalogueError {
+                        iri: catalogue.objects[object].iri.as_str().to_owned(),
+                        message: e.to_string(),
                     })
             })
-            .collect::<Result<Vec<Outcome>, Error>>()?;
+            .collect::<Result<Vec<Outcome>, crate::catalogue::CatalogueError>>()?;
         let per_object = Grasp::ALL.len() * episodes;
         Ok(EpisodeBank {
             objects: catalogue.objects.iter().map(|o| o.id.clone()).collect(),
@@ -191,7 +193,10 @@ mod tests {
         let three = noise_level(3).unwrap();
         assert!((three.position_m - 0.015).abs() < 1e-15);
         let error = noise_level(7).unwrap_err().to_string();
-        assert!(error.contains("--noise 7") && error.contains("0 (nominal) to 3"));
+        assert_eq!(
+            error,
+            "noise level 7: expected a level from 0 (nominal) to 3"
+        );
     }
 
     #[test]
@@ -262,6 +267,9 @@ mod tests {
         let error =
             EpisodeBank::simulate(&catalogue(), &EpisodeConfig::default(), Noise::NONE, 1, 0)
                 .unwrap_err();
-        assert!(error.to_string().contains("--episodes"));
+        assert_eq!(
+            error.to_string(),
+            "episodes per grasp 0: expected at least 1"
+        );
     }
 }

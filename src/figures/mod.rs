@@ -4,7 +4,7 @@
 //! and report.md setting our figures beside the paper's statements.
 
 use crate::approach::{Approach, RunnerFactory};
-use crate::error::{Error, write_atomically};
+use crate::error::{EngineError, Error, write_atomically};
 use crate::experiment::curve::Curve;
 use crate::experiment::{self, ExperimentConfig, TrialRecord, Visits};
 use crate::hands::Hand;
@@ -137,9 +137,10 @@ impl Context<'_> {
                         .in_blocks(&sizes),
                 )
             }
-            WorldKey::Table => Err(Error::Invalid(format!(
-                "figure curve '{label}' needs an outcome table"
-            ))),
+            WorldKey::Table => Err(EngineError::NoTable {
+                curve: label.to_owned(),
+            }
+            .into()),
         }
     }
 
@@ -320,8 +321,12 @@ pub fn run(
             &out_dir.join(format!("{}.svg", figure.name)),
             report::plot_svg_with(&figure.title, &axis, &series).as_bytes(),
         )?;
-        let png = report::plot_png_with(&figure.title, &axis, &series, 1200, 750)
-            .map_err(|e| Error::Invalid(format!("{}: {e}", figure.name)))?;
+        let png = report::plot_png_with(&figure.title, &axis, &series, 1200, 750).map_err(|e| {
+            EngineError::Chart {
+                figure: figure.name.to_string(),
+                message: e.to_string(),
+            }
+        })?;
         write_atomically(&out_dir.join(format!("{}.png", figure.name)), &png)?;
         report += &format!(
             "## {}\n\n![{}]({}.png)\n\n",

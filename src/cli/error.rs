@@ -1,0 +1,157 @@
+//! The command line's errors: the library's, reported with the flag a bad value came from, and
+//! what the command line refuses on its own (flags that contradict each other, counts of zero).
+//! The library never names a flag; this is where flags are named.
+
+use afford::Error;
+use afford::error::Setting;
+use std::fmt;
+use std::path::PathBuf;
+
+/// Anything a command can fail with.
+#[derive(Debug)]
+pub enum CliError {
+    /// The library's error.
+    Library(Error),
+    /// Counts that must be at least 1.
+    Zero {
+        /// The command.
+        command: &'static str,
+        /// The flags, as a phrase ("--trials and --cap").
+        flags: &'static str,
+    },
+    /// An outcome table with the transfer protocol.
+    OutcomesWithTransfer,
+    /// An outcome table with a noise level.
+    OutcomesWithNoise {
+        /// The table.
+        path: PathBuf,
+        /// The level given.
+        level: u8,
+    },
+    /// `afford query` with neither a file nor `-e`.
+    NoQuery,
+    /// `afford query` given an update.
+    UpdateAsQuery {
+        /// The query's file or `-e`.
+        name: String,
+    },
+    /// `afford export` to a file whose extension names no RDF syntax.
+    ExportFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// `afford check` found problems (each already printed).
+    CheckFailed {
+        /// How many.
+        problems: usize,
+    },
+    /// The worker threads could not be started: the engine's failure, not the input's.
+    Threads {
+        /// The thread pool's error.
+        error: rayon::ThreadPoolBuildError,
+    },
+}
+
+impl CliError {
+    /// True when the user's input is at fault (exit status 2), false for a failure of the engine (1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            CliError::Library(error) => error.is_bad_input(),
+            CliError::Threads { .. } => false,
+            _ => true,
+        }
+    }
+}
+
+/// The flag that sets a setting the library checks.
+fn flag(setting: Setting) -> &'static str {
+    match setting {
+        Setting::NoiseLevel => "--noise",
+        Setting::Episodes => "--episodes",
+    }
+}
+
+/// The flag whose value a kind of name is, for the kinds that only a flag gives (an object,
+/// a region or a force may also come from a file, and say what they are already).
+fn flag_of_name(kind: &str) -> Option<&'static str> {
+    match kind {
+        "terms" => Some("--terms"),
+        "ties" => Some("--ties"),
+        _ => None,
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Library(Error::BadValue {
+                setting,
+                value,
+                expected,
+            }) => write!(f, "{} {value}: expected {expected}", flag(*setting)),
+            CliError::Library(Error::UnknownName(name)) => match flag_of_name(name.kind) {
+                Some(flag) => write!(f, "{flag}: {name}"),
+                None => write!(f, "{name}"),
+            },
+            CliError::Library(error) => write!(f, "{error}"),
+            CliError::Zero { command, flags } => write!(f, "{command}: {flags} must be at least 1"),
+            CliError::OutcomesWithTransfer => write!(
+                f,
+                "--outcomes with --train/--test: a table's objects are one catalogue"
+            ),
+            CliError::OutcomesWithNoise { path, level } => write!(
+                f,
+                "--outcomes {} with --noise {level}: an outcome table is its own world \
+                 (give it a p_success column for uncertain outcomes)",
+                path.display()
+            ),
+            CliError::NoQuery => write!(f, "query: expected a query file or -e TEXT"),
+            CliError::UpdateAsQuery { name } => write!(
+                f,
+                "{name}: this is a SPARQL update; afford query is read-only (expected SELECT, ASK, CONSTRUCT or DESCRIBE)"
+            ),
+            CliError::ExportFormat { path } => write!(
+                f,
+                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML)",
+                path.display()
+            ),
+            CliError::CheckFailed { problems } => write!(f, "check found {problems} problem(s)"),
+            CliError::Threads { error } => {
+                write!(f, "--threads: cannot start the worker threads: {error}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
+
+/// Every library error, and what converts into one, is a command's error (so `?` works on both).
+impl<E: Into<Error>> From<E> for CliError {
+    fn from(error: E) -> Self {
+        CliError::Library(error.into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_setting_is_reported_by_its_flag() {
+        let error = Error::BadValue {
+            setting: Setting::NoiseLevel,
+            value: "7".to_owned(),
+            expected: "a level from 0 (nominal) to 3".to_owned(),
+        };
+        assert_eq!(
+            error.to_string(),
+            "noise level 7: expected a level from 0 (nominal) to 3"
+        );
+        let reported = CliError::from(error);
+        assert_eq!(
+            reported.to_string(),
+            "--noise 7: expected a level from 0 (nominal) to 3"
+        );
+        assert!(reported.is_bad_input());
+    }
+}
