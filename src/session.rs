@@ -5,6 +5,7 @@ use crate::catalogue::Catalogue;
 use crate::catalogues::{self, CatalogueChoice, DEFAULT_CATALOGUE, Memberships};
 use crate::error::Error;
 use crate::hands::Hands;
+use crate::ontology::check::{self, CheckReport, Readings};
 use crate::ontology::load::{self, Document, LoadError};
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore};
@@ -185,5 +186,22 @@ impl Session {
             memberships,
             hands,
         })
+    }
+    /// `afford check`'s report on the ontology loaded: its own checks, with what the catalogue
+    /// and the hands read from it.
+    pub fn check(&self) -> CheckReport {
+        let problems = self
+            .objects
+            .problems()
+            .iter()
+            .map(ToString::to_string)
+            .chain(self.hands.problems().iter().map(ToString::to_string))
+            .collect();
+        let readings = Readings {
+            objects: self.objects.objects.len(),
+            hands: self.hands.entries.len(),
+            problems,
+        };
+        check::check(&self.documents, &readings)
     }
 }

@@ -8,7 +8,6 @@ mod outputs;
 mod visit;
 mod worlds;
 
-use afford::ontology::check;
 use afford::session::{Session, SessionOptions};
 use afford::store::queries::{self, QuerySource};
 use afford::store::results::{OutputFormat, write_answer};
@@ -183,7 +182,7 @@ fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
         ontology: paths.to_vec(),
         ..SessionOptions::default()
     })?;
-    let report = check::check(&session.documents, &session.objects, &session.hands);
+    let report = session.check();
     let mut out = String::new();
     for (name, format, triples) in &report.files {
         out += &format!("{name}: {format}, {triples} triples\n");

@@ -5,8 +5,6 @@ use super::vocab::{
     self, GRASPING, HANDS, OBJECTS, OWL, RDF, REQUIRED_CLASSES, REQUIRED_DATA_PROPERTIES,
     REQUIRED_OBJECT_PROPERTIES,
 };
-use crate::catalogue::Catalogue;
-use crate::hands::Hands;
 use horned_owl::io::rdf::reader::{ConcreteRDFOntology, IncompleteParse};
 use horned_owl::model::{AnnotatedComponent, Build, RcStr};
 use horned_owl::ontology::set::SetOntology;
@@ -55,8 +53,20 @@ impl CheckReport {
     }
 }
 
-/// Check documents (an import closure) and the catalogue and hands read from them.
-pub fn check(documents: &[Document], catalogue: &Catalogue, hands: &Hands) -> CheckReport {
+/// What the modules that read the ontology (the catalogue of objects, the hands) found in it,
+/// handed to [`check`] as plain data: the ontology depends on none of its readers.
+#[derive(Debug, Clone, Default)]
+pub struct Readings {
+    /// Objects the catalogue read.
+    pub objects: usize,
+    /// Hands read.
+    pub hands: usize,
+    /// The readers' problems, one message each (the objects' first, then the hands').
+    pub problems: Vec<String>,
+}
+
+/// Check documents (an import closure), with what the catalogue and hands read from them.
+pub fn check(documents: &[Document], readings: &Readings) -> CheckReport {
     let mut report = CheckReport::default();
     let triples: Vec<&Triple> = documents.iter().flat_map(|d| d.triples.iter()).collect();
     for document in documents {
@@ -75,8 +85,8 @@ pub fn check(documents: &[Document], catalogue: &Catalogue, hands: &Hands) -> Ch
         individuals: declared.of(&format!("{OWL}NamedIndividual")).len(),
         axioms: 0,
         triples: triples.len(),
-        objects: catalogue.objects.len(),
-        hands: hands.entries.len(),
+        objects: readings.objects,
+        hands: readings.hands,
     };
 
     for (kind, names) in [
@@ -104,13 +114,8 @@ pub fn check(documents: &[Document], catalogue: &Catalogue, hands: &Hands) -> Ch
         }
     }
     report.problems.extend(undeclared(&triples, &declared));
-    for problem in catalogue.problems() {
-        report.problems.push(problem.to_string());
-    }
-    for problem in hands.problems() {
-        report.problems.push(problem.to_string());
-    }
-    if catalogue.objects.is_empty() {
+    report.problems.extend(readings.problems.iter().cloned());
+    if readings.objects == 0 {
         report.problems.push(
             "no object in the catalogue: expected individuals of a subclass of g:ObjectType"
                 .to_owned(),
