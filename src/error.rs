@@ -1,4 +1,7 @@
-//! The crate's error: one variant per stage, each already naming its file, place or IRI.
+//! The crate's error: one variant per stage, each already naming its file, place or IRI and what
+//! was expected. Bad input (a file, a catalogue object, a hand, a table, a name, a setting's value)
+//! is told apart from a failure of the engine ([`EngineError`], the store's evaluation), which the
+//! command line turns into exit statuses 2 and 1. Messages name settings, never flags.
 
 use crate::catalogue::CatalogueError;
 use crate::domain::UnknownName;
