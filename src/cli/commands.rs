@@ -278,8 +278,9 @@ pub fn figures(
     let hand = session.hands.select(hand)?;
     let nominal = worlds::visits(&session, None, &hand_config(&hand), 0, episodes, seed)?;
     given.insert(WorldKey::NOMINAL, nominal);
-    std::fs::create_dir_all(out_dir).map_err(|error| Error::Write {
-        path: out_dir.display().to_string(),
+    let trials_dir = out_dir.join("trials");
+    std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
+        path: trials_dir.display().to_string(),
         error,
     })?;
     let hand_ids: Vec<String> = session.hands.entries.iter().map(|h| h.id.clone()).collect();

@@ -7,6 +7,7 @@ pub mod curve;
 pub mod difficulty;
 pub mod protocol;
 pub mod setup;
+pub mod trials;
 pub mod world;
 
 use crate::catalogue::Catalogue;

@@ -202,6 +202,12 @@ impl Context<'_> {
             &self.out_dir.join(format!("{}.csv", spec.file_stem())),
             result.curve.to_csv().as_bytes(),
         )?;
+        // Each trial's attempts beside the curve: `figures --check` re-derives the curve from
+        // them and re-runs the first trials.
+        write_atomically(
+            &trials_path(self.out_dir, spec),
+            experiment::trials::to_text(&result.trials).as_bytes(),
+        )?;
         done.insert(
             key.clone(),
             Run {
@@ -212,6 +218,11 @@ impl Context<'_> {
         );
         Ok(key)
     }
+}
+
+/// Where a curve's trials are kept: `trials/<curve>.txt` in the figures' folder.
+pub fn trials_path(out_dir: &Path, spec: &CurveSpec) -> std::path::PathBuf {
+    out_dir.join("trials").join(format!("{}.txt", spec.file_stem()))
 }
 
 /// Run every figure's curves (each distinct curve once), write the files, return report.md.
