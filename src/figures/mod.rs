@@ -144,33 +144,27 @@ impl Context<'_> {
         }
     }
 
-    /// Run a curve unless it ran already (building its world the first time it is met); its key
-    /// in `done`.
-    fn run(
+    /// The hand figures was given, named, is the same world as no hand named: one key for both.
+    fn normalised(&self, spec: &CurveSpec) -> CurveSpec {
+        match &spec.world {
+            WorldKey::Simulated {
+                noise,
+                hand: Some(h),
+            } if *h == self.hand.id => spec.clone().in_world(WorldKey::Simulated {
+                noise: *noise,
+                hand: None,
+            }),
+            _ => spec.clone(),
+        }
+    }
+
+    /// Run the first `trials` trials of a curve (building its world the first time it is met).
+    fn experiment(
         &self,
         spec: &CurveSpec,
-        done: &mut HashMap<String, Run>,
+        trials: usize,
         worlds: &mut HashMap<WorldKey, Visits>,
-    ) -> Result<String, Error> {
-        // The hand figures was given, named: the same world as no hand named, run once.
-        let named_default = matches!(&spec.world,
-            WorldKey::Simulated { hand: Some(h), .. } if *h == self.hand.id);
-        let normalised;
-        let spec = if named_default {
-            let WorldKey::Simulated { noise, .. } = spec.world else {
-                unreachable!("matched above")
-            };
-            normalised = spec
-                .clone()
-                .in_world(WorldKey::Simulated { noise, hand: None });
-            &normalised
-        } else {
-            spec
-        };
-        let key = spec.key();
-        if done.contains_key(&key) {
-            return Ok(key);
-        }
+    ) -> Result<experiment::ExperimentResult, Error> {
         if !worlds.contains_key(&spec.world) {
             let visits = self.world(&spec.world, &spec.label)?;
             worlds.insert(spec.world.clone(), visits);
@@ -184,19 +178,34 @@ impl Context<'_> {
             options: spec.options.clone(),
         };
         let config = ExperimentConfig {
-            trials: spec.trials,
+            trials,
             seed: self.seed,
             cap: self.cap,
         };
-        let started = std::time::Instant::now();
-        let result = experiment::run_protocol(
+        experiment::run_protocol(
             &config,
             &visits.protocol,
             &visits.perceived,
             visits.world(),
             || factory.runner(),
             &|| (self.progress)(1),
-        )?;
+        )
+    }
+
+    /// Run a curve unless it ran already, and write its CSV and trials; its key in `done`.
+    fn run(
+        &self,
+        spec: &CurveSpec,
+        done: &mut HashMap<String, Run>,
+        worlds: &mut HashMap<WorldKey, Visits>,
+    ) -> Result<String, Error> {
+        let spec = &self.normalised(spec);
+        let key = spec.key();
+        if done.contains_key(&key) {
+            return Ok(key);
+        }
+        let started = std::time::Instant::now();
+        let result = self.experiment(spec, spec.trials, worlds)?;
         let seconds = started.elapsed().as_secs_f64();
         write_atomically(
             &self.out_dir.join(format!("{}.csv", spec.file_stem())),
@@ -211,13 +220,21 @@ impl Context<'_> {
         done.insert(
             key.clone(),
             Run {
-                summary: Summary::of_visits(&result.trials, &visits.protocol),
+                summary: Summary::of_visits(&result.trials, &visits_protocol(worlds, spec)),
                 curve: result.curve,
                 seconds,
             },
         );
         Ok(key)
     }
+}
+
+/// The protocol of the world a curve ran in.
+fn visits_protocol(
+    worlds: &HashMap<WorldKey, Visits>,
+    spec: &CurveSpec,
+) -> experiment::protocol::Protocol {
+    worlds[&spec.world].protocol.clone()
 }
 
 /// Where a curve's trials are kept: `trials/<curve>.txt` in the figures' folder.
