@@ -294,18 +294,27 @@ pub fn nearest<'a>(given: &str, names: &[&'a str]) -> Option<&'a str> {
         .map(|(_, name)| name)
 }
 
+/// Edit distance counting a swap of two neighbouring letters as one edit (optimal string
+/// alignment), so that a transposed typo (`frist`) is as near as a dropped letter.
 fn levenshtein(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut previous: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
+    let mut rows = vec![(0..=b.len()).collect::<Vec<usize>>()];
+    for i in 0..a.len() {
         let mut current = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let substitution = previous[j] + usize::from(ca != *cb);
-            current[j + 1] = substitution.min(previous[j + 1] + 1).min(current[j] + 1);
+        for j in 0..b.len() {
+            let previous = &rows[i];
+            let mut best = (previous[j] + usize::from(a[i] != b[j]))
+                .min(previous[j + 1] + 1)
+                .min(current[j] + 1);
+            if i > 0 && j > 0 && a[i] == b[j - 1] && a[i - 1] == b[j] {
+                best = best.min(rows[i - 1][j - 1] + 1);
+            }
+            current[j + 1] = best;
         }
-        previous = current;
+        rows.push(current);
     }
-    previous[b.len()]
+    rows[a.len()][b.len()]
 }
 
 impl FromStr for Region {
@@ -341,6 +350,15 @@ impl FromStr for Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_transposed_typo_is_suggested() {
+        assert_eq!(nearest("frist", &["random", "first"]), Some("first"));
+        assert_eq!(nearest("smal", &["small", "medium"]), Some("small"));
+        assert_eq!(levenshtein("abc", "abc"), 0);
+        assert_eq!(levenshtein("ab", "ba"), 1);
+        assert_eq!(levenshtein("", "abc"), 3);
+    }
 
     #[test]
     fn grasp_order_is_region_major() {

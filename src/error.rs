@@ -28,6 +28,9 @@ pub enum Error {
     /// A name (object, region, force, hand) is not known.
     #[error(transparent)]
     UnknownName(#[from] UnknownName),
+    /// The ontology has problems that `afford check` reports.
+    #[error(transparent)]
+    Check(#[from] crate::ontology::check::CheckFailed),
     /// Invalid input of another kind, described.
     #[error("{0}")]
     Invalid(String),
@@ -50,6 +53,7 @@ impl Error {
             | Error::Table(_)
             | Error::Hand(_)
             | Error::UnknownName(_)
+            | Error::Check(_)
             | Error::Invalid(_) => true,
             Error::Write { .. } => true,
             Error::Store(error) => matches!(
@@ -72,47 +76,74 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<(), Erro
 
 /// Write several files all or nothing: each to a temporary file beside it first, and only once
 /// every one is written are they renamed into place. If a rename still fails, the files already
-/// renamed are removed again, so a failed run leaves none of its outputs.
+/// renamed are removed again, so a failed run leaves none of its outputs. The temporary files
+/// are created as any new file is (mode 0666 less the umask), so the outputs get the usual mode.
 pub fn write_all_atomically(files: &[(&std::path::Path, &[u8])]) -> Result<(), Error> {
-    use std::io::Write;
     let failed = |path: &std::path::Path, error: std::io::Error| Error::Write {
         path: path.display().to_string(),
-        error: without_temporary_path(error),
+        error,
     };
-    let mut written = Vec::with_capacity(files.len());
+    let mut written: Vec<(&std::path::Path, std::path::PathBuf)> = Vec::with_capacity(files.len());
+    let remove_all = |temporaries: &[(&std::path::Path, std::path::PathBuf)]| {
+        for (_, temporary) in temporaries {
+            let _ = std::fs::remove_file(temporary);
+        }
+    };
     for &(path, bytes) in files {
-        let folder = match path.parent() {
-            Some(parent) if !parent.as_os_str().is_empty() => parent,
-            _ => std::path::Path::new("."),
-        };
-        let mut file = tempfile::NamedTempFile::new_in(folder).map_err(|e| failed(path, e))?;
-        file.write_all(bytes).map_err(|e| failed(path, e))?;
-        file.as_file().sync_all().map_err(|e| failed(path, e))?;
-        written.push((path, file));
+        match write_temporary(path, bytes) {
+            Ok(temporary) => written.push((path, temporary)),
+            Err(error) => {
+                remove_all(&written);
+                return Err(failed(path, error));
+            }
+        }
     }
     let mut renamed: Vec<&std::path::Path> = Vec::with_capacity(written.len());
-    for (path, file) in written {
-        if let Err(error) = file.persist(path) {
+    for (index, (path, temporary)) in written.iter().enumerate() {
+        if let Err(error) = std::fs::rename(temporary, path) {
             for done in renamed {
                 let _ = std::fs::remove_file(done);
             }
-            return Err(failed(path, error.error));
+            remove_all(&written[index..]);
+            return Err(failed(path, error));
         }
         renamed.push(path);
     }
     Ok(())
 }
 
-/// tempfile's errors end in "at path <the temporary file>", a random name beside the target that
-/// the user never gave (and tempfile keeps the operating system's error only as text): report
-/// the operating system's error alone.
-fn without_temporary_path(error: std::io::Error) -> std::io::Error {
-    let text = error.to_string();
-    match text.rsplit_once(" at path ") {
-        Some((message, _)) if error.get_ref().is_some() => {
-            std::io::Error::new(error.kind(), message.to_owned())
+/// Write `bytes` to a new file beside `path` (`.NAME.PID-N.tmp`), synced; returns its path.
+fn write_temporary(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<std::path::PathBuf> {
+    use std::io::Write;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let folder = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => std::path::Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let temporary = folder.join(format!(".tmp.{name}.{}-{n}", std::process::id()));
+        let mut file = match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&temporary)
+        {
+            Ok(file) => file,
+            Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(error) => return Err(error),
+        };
+        let result = file.write_all(bytes).and_then(|()| file.sync_all());
+        if let Err(error) = result {
+            drop(file);
+            let _ = std::fs::remove_file(&temporary);
+            return Err(error);
         }
-        _ => error,
+        return Ok(temporary);
     }
 }
 
@@ -138,5 +169,18 @@ mod tests {
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
         write_all_atomically(&[(&first, b"a")]).unwrap();
         assert_eq!(std::fs::read(&first).unwrap(), b"a");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn outputs_get_the_mode_of_any_new_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain");
+        std::fs::File::create(&plain).unwrap();
+        let written = dir.path().join("written.csv");
+        write_all_atomically(&[(&written, b"x")]).unwrap();
+        let mode = |p: &std::path::Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&written), mode(&plain));
     }
 }

@@ -1,13 +1,31 @@
 //! The `afford` binary: parse the command line, run it, map errors to exit statuses
-//! (2 for bad input, 1 for a failure of the engine).
+//! (2 for bad input, 1 for a failure of the engine). Every error is one line with one prefix,
+//! `afford: `, clap's own included.
 
 mod cli;
 
 use clap::Parser;
+use clap::error::ErrorKind;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let arguments = cli::args::Cli::parse();
+    let arguments = match cli::args::Cli::try_parse() {
+        Ok(arguments) => arguments,
+        Err(error)
+            if matches!(
+                error.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
+            error.exit()
+        }
+        Err(error) => {
+            eprintln!("afford: {}", cli::usage_error_line(&error));
+            return ExitCode::from(2);
+        }
+    };
     match cli::run(arguments) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

@@ -5,7 +5,10 @@ use crate::catalogue::Catalogue;
 use crate::catalogues::{self, CatalogueChoice, DEFAULT_CATALOGUE, Memberships};
 use crate::error::Error;
 use crate::hands::Hands;
+use crate::ontology::check;
 use crate::ontology::load::{self, Document, LoadError};
+use crate::ontology::vocab::GRASPING_ONTOLOGY;
+use crate::store::queries::EMBEDDED;
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore};
 use std::path::{Path, PathBuf};
@@ -22,6 +25,8 @@ pub struct SessionOptions {
     /// The catalogues the command visits, one after the other (files among them are loaded beside
     /// the ontology); empty means the lab's.
     pub visit: Vec<CatalogueChoice>,
+    /// Open without running `afford check`'s checks (for `check` itself, which reports them).
+    pub unchecked: bool,
 }
 
 /// A loaded engine: documents, store and catalogue.
@@ -47,31 +52,19 @@ pub struct Session {
     pub hands: Hands,
 }
 
-/// The ontology documents for these options.
+/// The ontology documents for these options: `ontology/` when it exists, else the embedded
+/// copy; files given replace it when they hold the grasping ontology (or import it from beside
+/// them), and are added to it otherwise (a new object's or hand's file).
 pub fn ontology_documents(paths: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
-    if paths.is_empty() {
-        let default = Path::new("ontology");
-        if default.is_dir() {
-            return load::load_with_imports(&[default.to_path_buf()]);
-        }
-        return Ok(load::embedded_documents());
-    }
-    load::load_with_imports(paths)
+    documents_with(paths, &[])
 }
 
-/// The ontology documents for these options, with catalogue files loaded beside them; a file
-/// already among them (ontology/ycb.ttl with the default folder) is read once.
-fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
-    if files.is_empty() {
-        return ontology_documents(paths);
-    }
+/// The default ontology (`ontology/` when it exists, else the embedded copy) with `files`
+/// loaded beside it.
+fn default_with(files: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
     let default = Path::new("ontology");
-    if !paths.is_empty() || default.is_dir() {
-        let mut all: Vec<PathBuf> = if paths.is_empty() {
-            vec![default.to_path_buf()]
-        } else {
-            paths.to_vec()
-        };
+    if default.is_dir() {
+        let mut all = vec![default.to_path_buf()];
         all.extend(files.iter().cloned());
         return load::load_with_imports(&all);
     }
@@ -85,6 +78,174 @@ fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>,
     let all: Vec<&Document> = documents.iter().collect();
     load::check_import_cycles(&all)?;
     Ok(documents)
+}
+
+/// The ontology documents for these options, with catalogue files loaded beside them; a file
+/// already among them (ontology/ycb.ttl with the default folder) is read once.
+fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
+    if paths.is_empty() {
+        return default_with(files);
+    }
+    let mut all = paths.to_vec();
+    all.extend(files.iter().cloned());
+    let holds_grasping = |documents: &[Document]| {
+        documents
+            .iter()
+            .any(|d| load::declares(d, GRASPING_ONTOLOGY))
+    };
+    match load::load_with_imports(&all) {
+        Ok(documents) if holds_grasping(&documents) => Ok(documents),
+        // Files without the grasping ontology mean nothing alone: they extend the default.
+        Ok(_) => default_with(&all),
+        Err(LoadError::UnresolvedImport { iri, .. })
+            if load::embedded_documents()
+                .iter()
+                .any(|d| load::declares(d, &iri)) =>
+        {
+            default_with(&all)
+        }
+        Err(error) => Err(error),
+    }
+}
+
+/// The ontology files beside a knowledge-base file that declare what it imports and nothing
+/// loaded declares (a new object's file kept beside the KB learned with it), with what they
+/// import in turn; several files declaring one import is an error naming them.
+fn imported_beside(document: &Document, loaded: &[&Document]) -> Result<Vec<Document>, LoadError> {
+    let mut found: Vec<Document> = Vec::new();
+    let mut wanted: Vec<String> = document.imports.clone();
+    let Some(folder) = document.path.as_deref().and_then(Path::parent) else {
+        return Ok(found);
+    };
+    let folder = if folder.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        folder
+    };
+    let mut siblings: Option<Vec<Document>> = None;
+    while let Some(iri) = wanted.pop() {
+        let declared = |d: &Document| load::declares(d, &iri);
+        if loaded.iter().any(|d| declared(d)) || found.iter().any(declared) {
+            continue;
+        }
+        let siblings = match &mut siblings {
+            Some(siblings) => siblings,
+            None => {
+                let mut parsed = Vec::new();
+                for file in load::ontology_files_in(folder)? {
+                    if Some(file.as_path()) != document.path.as_deref()
+                        && let Ok(sibling) = load::read_file(&file)
+                    {
+                        parsed.push(sibling);
+                    }
+                }
+                siblings.insert(parsed)
+            }
+        };
+        let candidates: Vec<&Document> = siblings.iter().filter(|d| declared(d)).collect();
+        match candidates.as_slice() {
+            [] => {}
+            [one] => {
+                wanted.extend(one.imports.iter().cloned());
+                found.push((*one).clone());
+            }
+            several => {
+                return Err(LoadError::AmbiguousImport {
+                    source_name: document.source_name.clone(),
+                    iri,
+                    candidates: several.iter().map(|d| d.source_name.clone()).collect(),
+                });
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// A `--queries` folder must exist and be laid out like queries/: a misspelt folder, a subfolder
+/// afford does not read (`rule/` for `rules/`) or a file of a fixed name afford never runs
+/// would otherwise leave the embedded SPARQL running silently.
+pub fn check_queries_folder(folder: &Path) -> Result<(), Error> {
+    let shown = folder.display();
+    if !folder.is_dir() {
+        return Err(Error::Invalid(format!(
+            "{shown}: --queries: no such folder: expected a folder laid out like queries/ \
+             (rules/, policy/, voting/, ...)"
+        )));
+    }
+    let embedded: Vec<&str> = EMBEDDED.iter().map(|(path, _)| *path).collect();
+    let mut known: Vec<&str> = embedded
+        .iter()
+        .filter_map(|path| path.split_once('/').map(|(dir, _)| dir))
+        .collect();
+    known.sort();
+    known.dedup();
+    // Folders whose files are found by listing them: a new file there is read too.
+    let listed = ["rules", "examples"];
+    let entries = |dir: &Path| -> Result<Vec<(String, bool)>, Error> {
+        let read = std::fs::read_dir(dir)
+            .map_err(|error| Error::Invalid(format!("{}: cannot read: {error}", dir.display())))?;
+        let mut names: Vec<(String, bool)> = read
+            .flatten()
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    e.path().is_dir(),
+                )
+            })
+            .filter(|(name, _)| !name.starts_with('.'))
+            .collect();
+        names.sort();
+        Ok(names)
+    };
+    let mut read_any = false;
+    for (name, is_dir) in entries(folder)? {
+        if !is_dir {
+            read_any |= embedded.contains(&name.as_str());
+            continue;
+        }
+        if !known.contains(&name.as_str()) {
+            let hint = crate::domain::nearest(&name, &known)
+                .map(|n| format!(" (did you mean {n}/?)"))
+                .unwrap_or_default();
+            return Err(Error::Invalid(format!(
+                "{}: a folder afford does not read: expected {}{hint}",
+                folder.join(&name).display(),
+                known
+                    .iter()
+                    .map(|k| format!("{k}/"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        for (file, _) in entries(&folder.join(&name))? {
+            let path = format!("{name}/{file}");
+            let sparql = file.ends_with(".rq") || file.ends_with(".ru");
+            if embedded.contains(&path.as_str()) || (listed.contains(&name.as_str()) && sparql) {
+                read_any = true;
+            } else if sparql {
+                let same_folder: Vec<&str> = embedded
+                    .iter()
+                    .filter(|p| p.starts_with(&format!("{name}/")))
+                    .copied()
+                    .collect();
+                let hint = crate::domain::nearest(&path, &same_folder)
+                    .map(|n| format!(" (did you mean {n}?)"))
+                    .unwrap_or_default();
+                return Err(Error::Invalid(format!(
+                    "{}: a file afford never runs: expected one of {}{hint}",
+                    folder.join(&path).display(),
+                    same_folder.join(", ")
+                )));
+            }
+        }
+    }
+    if !read_any {
+        return Err(Error::Invalid(format!(
+            "{shown}: --queries: no SPARQL file afford reads: expected files laid out like \
+             queries/ (rules/10_object_type_index.ru, voting/votes.rq, ...)"
+        )));
+    }
+    Ok(())
 }
 
 /// Every import of `document` must be declared by one of `loaded`.
@@ -127,10 +288,16 @@ impl Session {
                 CatalogueChoice::Name(_) => None,
             })
             .collect();
-        let documents = documents_with(&options.ontology, &files)?;
-        let mut data = Vec::new();
+        if let Some(folder) = &options.queries {
+            check_queries_folder(folder)?;
+        }
+        let mut documents = documents_with(&options.ontology, &files)?;
+        let mut data: Vec<Document> = Vec::new();
         for path in &options.data {
             let document = load::read_file(path)?;
+            let loaded: Vec<&Document> = documents.iter().chain(data.iter()).collect();
+            let beside = imported_beside(&document, &loaded)?;
+            documents.extend(beside);
             resolve_locally(&document, documents.iter().chain(data.iter()))?;
             data.push(document);
         }
@@ -174,6 +341,10 @@ impl Session {
         }
         let catalogue = catalogues::concatenate(&chosen);
         let hands = Hands::read(&store, &queries)?;
+        if !options.unchecked {
+            // The checks of `afford check`: a command never runs on an ontology it reports.
+            check::check(&documents, &objects, &hands).into_result()?;
+        }
         Ok(Session {
             documents,
             data,

@@ -3,9 +3,17 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+/// The version `--version` prints: the package's, and the commit it was built from (build.rs).
+pub const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("AFFORD_COMMIT"),
+    ")"
+);
+
 /// afford: learn and reason about which grasps an object affords.
 #[derive(Debug, Parser)]
-#[command(name = "afford", version, about, long_about = None)]
+#[command(name = "afford", version = VERSION, about, long_about = None)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -68,9 +76,12 @@ pub enum Command {
         /// none, small, medium or large.
         #[arg(long)]
         force: String,
-        /// Draw a side-view storyboard of the episode to this SVG file.
+        /// Draw a side-view storyboard of the episode to this SVG file (`-`: standard output).
         #[arg(long, value_name = "FILE.svg")]
         render: Option<PathBuf>,
+        /// How to print the episode.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
         #[command(flatten)]
         world: WorldArgs,
         #[command(flatten)]
@@ -78,12 +89,15 @@ pub enum Command {
     },
     /// Every catalogue object × 16 grasps, simulated in parallel.
     Dataset {
-        /// Write the training set as CSV.
-        #[arg(long, value_name = "FILE.csv")]
+        /// Write the training set as CSV (`-`: standard output).
+        #[arg(short = 'o', long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
-        /// Write the training set as triples of the ontology.
+        /// Write the training set as triples of the ontology (`-`: standard output).
         #[arg(long, value_name = "FILE.ttl")]
         ttl: Option<PathBuf>,
+        /// How to print how hard the world is, per object.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
         /// Describe an outcome table (Table I, shape,size,region,force,outcome, or a dataset
         /// CSV) instead of simulating the catalogue.
         #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["out", "ttl"])]
@@ -110,7 +124,7 @@ pub enum Command {
         #[command(flatten)]
         visit: VisitArgs,
         /// Worker threads (results do not depend on it).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = whole_usize)]
         threads: Option<usize>,
         /// Ontology approach: read the paper literally and repeat grasps that failed.
         #[arg(long)]
@@ -127,16 +141,20 @@ pub enum Command {
         outcomes: Option<PathBuf>,
         #[command(flatten)]
         hand: HandArgs,
-        /// Write the curve as CSV.
-        #[arg(long, value_name = "FILE.csv")]
+        /// Write the curve as CSV (`-`: standard output).
+        #[arg(short = 'o', long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
-        /// Save the learned knowledge of the first trial as Turtle importing the ontology.
+        /// Save the learned knowledge of the first trial as Turtle importing the ontologies it
+        /// was learned with; with several approaches one file each (kb.ttl → kb-voting.ttl).
         #[arg(long, value_name = "FILE.ttl")]
         save_kb: Option<PathBuf>,
         /// Save what the rules inferred during that trial, the graph the policies read (Turtle;
-        /// .nt N-Triples, .owl RDF/XML).
+        /// .nt N-Triples, .owl RDF/XML); with several approaches one file each.
         #[arg(long, value_name = "FILE.ttl")]
         save_inferred: Option<PathBuf>,
+        /// How to print the curves.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -151,11 +169,14 @@ pub enum Command {
         #[command(flatten)]
         voting: VotingArgs,
         /// Seed of the tie-breaking draw.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = whole)]
         seed: u64,
         /// Take the object from an outcome table's objects (`shape-size`) instead of the catalogue.
         #[arg(long, value_name = "FILE.csv")]
         outcomes: Option<PathBuf>,
+        /// How to print the voting table.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -192,7 +213,7 @@ pub enum Command {
         #[command(flatten)]
         protocol: ProtocolArgs,
         /// Noisy episodes simulated per object and grasp for the noisy worlds' figures.
-        #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES)]
+        #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
         episodes: usize,
         /// Also run the paper's approaches and the hybrid on this outcome table.
         #[arg(long, value_name = "FILE.csv")]
@@ -204,11 +225,33 @@ pub enum Command {
         #[command(flatten)]
         inputs: Inputs,
     },
-    /// Write what the store holds (ontology and knowledge) as Turtle, N-Triples or RDF/XML, by
-    /// extension.
+    /// The catalogue's objects: shape, size, dimensions, mass, and at which grasp regions each
+    /// hand opens wide enough for it.
+    Objects {
+        /// The objects listed: a catalogue name (lab, ycb), an ontology file loaded beside the
+        /// ontology, or all (the default).
+        #[arg(long, value_name = "NAME|FILE|all", default_value = "all")]
+        objects: String,
+        /// How to print them.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
+        #[command(flatten)]
+        inputs: Inputs,
+    },
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), from the same definitions as --help.
+    Man,
+    /// Write what the store holds (ontology and knowledge) as Turtle, N-Triples, RDF/XML or OWL
+    /// functional syntax, by extension.
     Export {
-        /// The file to write (.ttl, .nt, .owl or .rdf).
-        #[arg(long, value_name = "FILE")]
+        /// The file to write, its format by extension: .ttl Turtle, .nt N-Triples, .owl or .rdf
+        /// RDF/XML, .ofn OWL functional syntax (`-`: Turtle on standard output).
+        #[arg(short = 'o', long, value_name = "FILE")]
         out: PathBuf,
         /// Knowledge-base files to include (repeatable).
         #[arg(long = "data", value_name = "FILE")]
@@ -286,7 +329,7 @@ pub struct NoiseArgs {
     #[arg(long, value_name = "LEVEL", default_value = "0")]
     pub noise: String,
     /// Noisy episodes simulated per object and grasp (with --noise); an attempt draws one.
-    #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES)]
+    #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
     pub episodes: usize,
 }
 
@@ -294,13 +337,13 @@ pub struct NoiseArgs {
 #[derive(Debug, Clone, Args)]
 pub struct ProtocolArgs {
     /// Number of trials (per curve; `figures` adds one curve at ten times as many, as Fig. 4c).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true, value_parser = at_least_one)]
     pub trials: usize,
     /// Master seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = whole)]
     pub seed: u64,
     /// Attempts after which a visit ends without success (a capped visit counts as the cap).
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = 64, allow_negative_numbers = true, value_parser = at_least_one)]
     pub cap: usize,
 }
 
@@ -323,7 +366,7 @@ pub struct VotingArgs {
 pub struct HybridArgs {
     /// Hybrid: recorded attempts on object types of the same shape or size from which V of
     /// Eq. 1 decides instead of the ontology's rules.
-    #[arg(long, value_name = "N", default_value_t = afford::policy::hybrid::DEFAULT_SWITCH)]
+    #[arg(long, value_name = "N", default_value_t = afford::policy::hybrid::DEFAULT_SWITCH, allow_negative_numbers = true, value_parser = whole_usize)]
     pub switch: usize,
     /// Hybrid: ignore the failure diagnosis (rule 70_diagnosis).
     #[arg(long)]
@@ -378,4 +421,37 @@ pub enum Format {
     Tsv,
     /// W3C SPARQL 1.1 JSON.
     Json,
+}
+
+/// Output formats of `objects`, `simulate`, `vote`, `dataset` and `experiment`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    /// Text for people.
+    Table,
+    /// CSV with a header.
+    Csv,
+    /// JSON.
+    Json,
+}
+
+/// A whole number of at least 1 (trials, attempts, episodes).
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse() {
+        Ok(0) | Err(_) => Err("expected a whole number of at least 1".to_owned()),
+        Ok(n) => Ok(n),
+    }
+}
+
+/// A whole number, 0 or more.
+fn whole_usize(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| "expected a whole number, 0 or more".to_owned())
+}
+
+/// A whole number, 0 or more (seeds).
+fn whole(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| "expected a whole number, 0 or more".to_owned())
 }

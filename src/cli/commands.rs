@@ -1,28 +1,31 @@
 //! The simulation and experiment commands.
 
-use super::args::{ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, VotingArgs, WorldArgs};
-use super::outputs::{inferred_bytes, knowledge_bytes, write_outputs};
-use super::{options, print, worlds};
+use super::args::{
+    ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
+};
+use super::outputs::{
+    check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes, per_approach,
+    write_outputs,
+};
+use super::{options, print, report, worlds};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
 use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
-use afford::domain::{Force, Grasp, Region};
-use afford::error::write_atomically;
 use afford::experiment::difficulty::Difficulty;
 use afford::experiment::world;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::policy::voting::{Terms, Ties};
 use afford::session::{Session, SessionOptions};
-use afford::simulation::{self, EpisodeConfig, Noise};
+use afford::simulation::{EpisodeConfig, Noise};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
+pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
     EpisodeConfig {
         noise: Noise {
             position_m: world.position_noise,
@@ -59,64 +62,40 @@ fn progress_bar(length: usize, what: &str) -> ProgressBar {
     bar
 }
 
-pub fn simulate(
-    object: &str,
-    region: &str,
-    force: &str,
-    render: Option<&Path>,
-    world: &WorldArgs,
-    inputs: &Inputs,
-) -> Result<(), Error> {
-    let region: Region = region.parse()?;
-    let force: Force = force.parse()?;
-    let session = Session::open(&options(inputs, &[]))?;
-    // Any loaded object, whatever its catalogue.
-    let entry = session.objects.find(object)?;
-    let model = entry.model()?;
-    let hand = session.hands.select(world.hand.hand.as_deref())?;
-    let mut config = episode_config(world, &hand);
-    config.record_frames = render.is_some();
-    let episode = simulation::simulate(&model, Grasp::new(region, force), &config)
-        .map_err(|e| Error::Invalid(format!("object <{}>: {e}", entry.iri.as_str())))?;
-    let out = format!(
-        "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {:.2} N per finger\noutcome        {}\ncause          {}\nlift height    {:.4} m\nslip           {:.4} m\npeak force     {:.2} N\nsteps          {}\n",
-        hand.id,
-        episode.force_newtons,
-        episode.outcome,
-        episode.cause,
-        episode.lift_height_m,
-        episode.slip_m,
-        episode.peak_force_n,
-        episode.steps
-    );
-    print(out.as_bytes());
-    if let Some(path) = render {
-        write_atomically(path, simulation::render_svg(&model, &episode).as_bytes())?;
-        eprintln!("afford: wrote {}", path.display());
-    }
-    Ok(())
+/// What `dataset` writes and prints.
+pub struct DatasetArgs<'a> {
+    pub out: Option<&'a Path>,
+    pub ttl: Option<&'a Path>,
+    pub format: ReportFormat,
+    pub outcomes: Option<&'a Path>,
 }
 
 pub fn dataset(
-    out: Option<&Path>,
-    ttl: Option<&Path>,
-    outcomes: Option<&Path>,
+    args: DatasetArgs,
     world: &WorldArgs,
     objects: &ObjectsArgs,
     inputs: &Inputs,
 ) -> Result<(), Error> {
+    let paths: Vec<&Path> = [args.out, args.ttl].into_iter().flatten().collect();
+    check_outputs(&paths)?;
+    let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let session = super::visit::session_visiting(inputs, objects)?;
-    if let Some(path) = outcomes {
+    if let Some(path) = args.outcomes {
         let table = worlds::read_table(&session, path)?;
         let difficulty = Difficulty::of(
             &table.table.objects,
             &table.table.outcomes,
             table.p_success.as_deref(),
         );
-        let mut text = format!("world: outcome table {}\n", table.source_name);
-        text += &worlds::probability_grid(&table);
-        text += &worlds::difficulty_text(&difficulty);
-        print(text.as_bytes());
+        let text = if args.format == ReportFormat::Table {
+            let mut text = format!("world: outcome table {}\n", table.source_name);
+            text += &worlds::probability_grid(&table);
+            text += &worlds::difficulty_text(&difficulty);
+            text
+        } else {
+            worlds::difficulty_records(&difficulty).render(args.format)
+        };
+        report(&text, stdout_taken);
         return Ok(());
     }
     let hand = session.hands.select(world.hand.hand.as_deref())?;
@@ -125,18 +104,24 @@ pub fn dataset(
     let dataset = Dataset::simulate(&session.catalogue, &config)?;
     bar.finish_and_clear();
     let table = dataset.outcome_table(&session.catalogue);
-    let mut text = format!(
-        "world: simulated · hand {} ({})\n",
-        hand.id, hand.gripper.name
-    );
-    text += &afford::dataset::outcome_summary(&table);
-    text += &worlds::difficulty_text(&Difficulty::of(&table.objects, &table.outcomes, None));
-    print(text.as_bytes());
+    let difficulty = Difficulty::of(&table.objects, &table.outcomes, None);
+    let text = if args.format == ReportFormat::Table {
+        let mut text = format!(
+            "world: simulated · hand {} ({})\n",
+            hand.id, hand.gripper.name
+        );
+        text += &afford::dataset::outcome_summary(&table);
+        text += &worlds::difficulty_text(&difficulty);
+        text
+    } else {
+        worlds::difficulty_records(&difficulty).render(args.format)
+    };
+    report(&text, stdout_taken);
     let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
-    if let Some(path) = out {
+    if let Some(path) = args.out {
         outputs.push((path, dataset.to_csv(&session.catalogue)?));
     }
-    if let Some(path) = ttl {
+    if let Some(path) = args.ttl {
         let rules = afford::rules::RuleSet::load(&session.queries)?;
         let store = session.store.clone();
         let mut writer = afford::knowledge::KnowledgeWriter::new(rules);
@@ -153,7 +138,7 @@ pub fn dataset(
                 instance.episode.outcome,
             )?;
         }
-        outputs.push((path, knowledge_bytes(&store, path)?));
+        outputs.push((path, knowledge_bytes(&store, path, &session.documents)?));
     }
     write_outputs(&outputs)
 }
@@ -174,6 +159,7 @@ pub struct ExperimentArgs {
     pub out: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
     pub save_inferred: Option<PathBuf>,
+    pub format: ReportFormat,
 }
 
 fn approach_of(arg: ApproachArg) -> Approach {
@@ -202,50 +188,6 @@ pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<Polic
     })
 }
 
-pub fn vote(
-    object: &str,
-    data: &[PathBuf],
-    voting: &VotingArgs,
-    seed: u64,
-    outcomes: Option<&Path>,
-    inputs: &Inputs,
-) -> Result<(), Error> {
-    use afford::policy::voting::{VotingPolicy, vote_table_text};
-    use afford::policy::{Perceived, Policy, Situation};
-    let voting_options = policy_options(false, voting)?;
-    let session = Session::open(&options(inputs, data))?;
-    let perceived: &Perceived = &worlds::perceived_object(&session, outcomes, object)?;
-    let mut policy = VotingPolicy::new(
-        &session.queries,
-        voting_options.terms,
-        voting_options.ties,
-        voting_options.no_repeat,
-    )?;
-    let rows = policy.votes(&session.store, &perceived.shape, &perceived.size)?;
-    let mut rng = StdRng::seed_from_u64(seed);
-    let choice = policy.choose(
-        &Situation {
-            store: &session.store,
-            object: perceived,
-            tried: &[],
-        },
-        &mut rng,
-    )?;
-    let mut out = format!(
-        "object {object} · terms {} · ties {}
-",
-        voting_options.terms, voting_options.ties
-    );
-    out += &vote_table_text(&rows, choice.grasp, voting_options.terms);
-    out += &format!(
-        "chosen: {} ({})
-",
-        choice.grasp, choice.reason
-    );
-    print(out.as_bytes());
-    Ok(())
-}
-
 pub fn figures(
     out_dir: &Path,
     protocol: &super::args::ProtocolArgs,
@@ -262,6 +204,7 @@ pub fn figures(
             "figures: --trials, --cap and --episodes must be at least 1".to_owned(),
         ));
     }
+    check_output_dir(out_dir)?;
     let session = super::visit::session_visiting(inputs, objects)?;
     let mut given = std::collections::HashMap::new();
     if let Some(path) = outcomes {
@@ -309,6 +252,22 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         ));
     }
     let level = world::parse_noise_level(&args.noise.noise)?;
+    // Every output file, one per approach for a saved graph when there are several.
+    let several = args.approaches.len() > 1;
+    let graph_files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
+        path.iter()
+            .flat_map(|p| {
+                args.approaches
+                    .iter()
+                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
+            })
+            .collect()
+    };
+    let (kb_files, inferred_files) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
+    let mut paths: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
+    check_outputs(&paths)?;
+    let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let session = Session::open(&SessionOptions {
         visit: args.visit.clone(),
         ..options(inputs, &[])
@@ -355,6 +314,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         options: options.clone(),
     };
     let mut curves = Vec::new();
+    let mut seconds = Vec::new();
     for approach_arg in &args.approaches {
         let approach = approach_of(*approach_arg);
         let factory = factory(approach);
@@ -390,41 +350,28 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         })?;
         bar.finish_and_clear();
         let elapsed = started.elapsed();
-        let mut out = format!(
-            "approach {} · {} trials · seed {} · cap {} · world: {}\n",
-            result.policy,
-            args.trials,
-            args.seed,
-            args.cap,
-            match visits.outcomes {
+        if args.format == ReportFormat::Table {
+            let world = match visits.outcomes {
                 experiment::Outcomes::Table(_) => visits.describe(),
                 _ => format!("{} · hand {}", visits.describe(), hand.id),
+            };
+            let mut out = curve_text(&args, &result, &world, elapsed);
+            if let Some(lines) = comparison {
+                out += &lines;
             }
-        );
-        out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
-        for p in &result.curve.points {
-            out += &format!(
-                "{:>8}  {:>13.3}  {:>8.3}  {:>9.3}  {:>8}\n",
-                p.position, p.mean, p.ci95_low, p.ci95_high, p.cap_hits
-            );
+            out += &capped_visits_line(&result.trials, &visits.ids);
+            report(&out, stdout_taken);
         }
-        let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
-        let last = result.curve.points.len();
-        out += &format!(
-            "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
-        );
-        out += &format!(
-            "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
-            result.curve.mean_over(2, last),
-            result.curve.cap_hits(),
-            elapsed.as_secs_f64()
-        );
-        if let Some(lines) = comparison {
-            out += &lines;
-        }
-        out += &capped_visits_line(&result.trials, &visits.ids);
-        print(out.as_bytes());
         curves.push((result.policy, result.curve));
+        seconds.push(elapsed.as_secs_f64());
+    }
+    match args.format {
+        ReportFormat::Table => {}
+        ReportFormat::Csv => report(
+            &afford::experiment::curve::curves_csv(&curves),
+            stdout_taken,
+        ),
+        ReportFormat::Json => report(&curves_json(&args, &curves, &seconds), stdout_taken),
     }
     // Every output is computed before any is written: a failure leaves none of them.
     let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
@@ -435,32 +382,31 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         ));
     }
     if args.save_kb.is_some() || args.save_inferred.is_some() {
-        // Replay the first trial of the first approach into a fresh store: one whole trial.
-        let approach = approach_of(
-            args.approaches
-                .first()
-                .copied()
-                .unwrap_or(ApproachArg::Ontology),
-        );
-        let mut runner: TrialRunner = factory(approach).runner()?;
-        let mut rng = StdRng::seed_from_u64(experiment::trial_seed(args.seed, 0));
-        let order = if transfer {
-            protocol.orders(1, args.seed).remove(0)
-        } else {
-            experiment::orders(visits.perceived.len(), 1, args.seed).remove(0)
-        };
-        runner.run(
-            &visits.perceived,
-            visits.world(),
-            &order,
-            args.cap,
-            &mut rng,
-        )?;
-        if let Some(path) = &args.save_kb {
-            outputs.push((path, knowledge_bytes(&runner.store, path)?));
-        }
-        if let Some(path) = &args.save_inferred {
-            outputs.push((path, inferred_bytes(&runner.store, path)?));
+        for (index, approach_arg) in args.approaches.iter().enumerate() {
+            // Replay the first trial of the approach into a fresh store: one whole trial.
+            let mut runner: TrialRunner = factory(approach_of(*approach_arg)).runner()?;
+            let mut rng = StdRng::seed_from_u64(experiment::trial_seed(args.seed, 0));
+            let order = if transfer {
+                protocol.orders(1, args.seed).remove(0)
+            } else {
+                experiment::orders(visits.perceived.len(), 1, args.seed).remove(0)
+            };
+            runner.run(
+                &visits.perceived,
+                visits.world(),
+                &order,
+                args.cap,
+                &mut rng,
+            )?;
+            if let Some(path) = kb_files.get(index) {
+                outputs.push((
+                    path,
+                    knowledge_bytes(&runner.store, path, &session.documents)?,
+                ));
+            }
+            if let Some(path) = inferred_files.get(index) {
+                outputs.push((path, inferred_bytes(&runner.store, path)?));
+            }
         }
     }
     write_outputs(&outputs)
@@ -488,4 +434,70 @@ fn capped_visits_line(trials: &[afford::experiment::TrialRecord], ids: &[String]
             named.join(", ")
         )
     }
+}
+
+/// One approach's curve as text: the header, a line per position, the timings and the summary.
+fn curve_text(
+    args: &ExperimentArgs,
+    result: &experiment::ExperimentResult,
+    world: &str,
+    elapsed: std::time::Duration,
+) -> String {
+    let mut out = format!(
+        "approach {} · {} trials · seed {} · cap {} · world: {world}\n",
+        result.policy, args.trials, args.seed, args.cap,
+    );
+    out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
+    for p in &result.curve.points {
+        out += &format!(
+            "{:>8}  {:>13.3}  {:>8.3}  {:>9.3}  {:>8}\n",
+            p.position, p.mean, p.ci95_low, p.ci95_high, p.cap_hits
+        );
+    }
+    let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
+    let last = result.curve.points.len();
+    out += &format!(
+        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+    );
+    out += &format!(
+        "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
+        result.curve.mean_over(2, last),
+        result.curve.cap_hits(),
+        elapsed.as_secs_f64()
+    );
+    out
+}
+
+/// The curves as JSON: per approach its points, the mean over positions 2 to the last and the
+/// capped visits.
+fn curves_json(
+    args: &ExperimentArgs,
+    curves: &[(String, afford::experiment::curve::Curve)],
+    seconds: &[f64],
+) -> String {
+    let approaches: Vec<serde_json::Value> = curves
+        .iter()
+        .zip(seconds)
+        .map(|((name, curve), seconds)| {
+            let last = curve.points.len();
+            serde_json::json!({
+                "approach": name,
+                "trials": args.trials,
+                "seed": args.seed,
+                "cap": args.cap,
+                "mean_over_positions_2_to_last": curve.mean_over(2, last),
+                "cap_hits": curve.cap_hits(),
+                "seconds": seconds,
+                "points": curve.points.iter().map(|p| serde_json::json!({
+                    "position": p.position,
+                    "mean_attempts": p.mean,
+                    "ci95_low": p.ci95_low,
+                    "ci95_high": p.ci95_high,
+                    "trials": p.trials,
+                    "cap_hits": p.cap_hits,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    super::records::json_text(&serde_json::Value::Array(approaches))
 }

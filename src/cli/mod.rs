@@ -3,7 +3,10 @@
 pub mod args;
 mod commands;
 mod explain;
+mod inspect;
+mod objects;
 mod outputs;
+mod records;
 mod visit;
 mod worlds;
 
@@ -12,8 +15,9 @@ use afford::ontology::check;
 use afford::session::{Session, SessionOptions};
 use afford::store::queries::{self, QuerySource};
 use afford::store::results::{OutputFormat, write_answer};
-use afford::store::{Graph, Query};
+use afford::store::{Answer, Graph, Query};
 use args::{Cli, Command, Format, Inputs};
+use clap::CommandFactory;
 use oxigraph::io::RdfFormat;
 use std::io::Write;
 use std::path::Path;
@@ -44,6 +48,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             only_inferred,
             inputs,
         } => {
+            outputs::check_outputs(&[&out])?;
             let graphs: &[Graph] = if only_inferred {
                 &[Graph::Inferred]
             } else if without_inferred {
@@ -58,20 +63,33 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             region,
             force,
             render,
+            format,
             world,
             inputs,
-        } => commands::simulate(&object, &region, &force, render.as_deref(), &world, &inputs),
+        } => inspect::simulate(
+            &objects::object_id(&object),
+            &region,
+            &force,
+            render.as_deref(),
+            format,
+            &world,
+            &inputs,
+        ),
         Command::Dataset {
             out,
             ttl,
+            format,
             outcomes,
             world,
             objects,
             inputs,
         } => commands::dataset(
-            out.as_deref(),
-            ttl.as_deref(),
-            outcomes.as_deref(),
+            commands::DatasetArgs {
+                out: out.as_deref(),
+                ttl: ttl.as_deref(),
+                format,
+                outcomes: outcomes.as_deref(),
+            },
             &world,
             &objects,
             &inputs,
@@ -89,6 +107,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             out,
             save_kb,
             save_inferred,
+            format,
             hybrid,
             inputs,
         } => commands::experiment(
@@ -108,6 +127,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 out,
                 save_kb,
                 save_inferred,
+                format,
             },
             &inputs,
         ),
@@ -117,8 +137,17 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             voting,
             seed,
             outcomes,
+            format,
             inputs,
-        } => commands::vote(&object, &data, &voting, seed, outcomes.as_deref(), &inputs),
+        } => inspect::vote(
+            &objects::object_id(&object),
+            &data,
+            &voting,
+            seed,
+            outcomes.as_deref(),
+            format,
+            &inputs,
+        ),
         Command::Explain {
             object,
             data,
@@ -130,7 +159,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             inputs,
         } => explain::explain(
             explain::ExplainArgs {
-                object: &object,
+                object: &objects::object_id(&object),
                 data: &data,
                 approach,
                 voting: &voting,
@@ -157,6 +186,48 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             hand.hand.as_deref(),
             &inputs,
         ),
+        Command::Objects {
+            objects,
+            format,
+            inputs,
+        } => objects::list(&objects, format, &inputs),
+        Command::Completions { shell } => {
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "afford", &mut out);
+            print(&out);
+            Ok(())
+        }
+        Command::Man => {
+            let mut out = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut out)
+                .map_err(|error| Error::Write {
+                    path: "standard output".to_owned(),
+                    error,
+                })?;
+            print(&out);
+            Ok(())
+        }
+    }
+}
+
+/// clap's error as one line: its message, and its tip when it has one (a similar name).
+pub fn usage_error_line(error: &clap::Error) -> String {
+    let text = error.render().to_string();
+    let mut lines = text.lines();
+    let first = lines
+        .next()
+        .unwrap_or_default()
+        .trim_start_matches("error: ")
+        .to_owned();
+    let tips: Vec<&str> = lines
+        .map(str::trim)
+        .filter_map(|line| line.strip_prefix("tip: "))
+        .collect();
+    if tips.is_empty() {
+        first
+    } else {
+        format!("{first} ({})", tips.join("; "))
     }
 }
 
@@ -169,6 +240,16 @@ pub(crate) fn options(inputs: &Inputs, data: &[std::path::PathBuf]) -> SessionOp
     }
 }
 
+/// Print `text` where the report goes: standard output, or standard error when an output file
+/// is standard output (`--out -`), so that the file's bytes are alone there.
+pub(crate) fn report(text: &str, stdout_taken: bool) {
+    if stdout_taken {
+        eprint!("{text}");
+    } else {
+        print(text.as_bytes());
+    }
+}
+
 pub(crate) fn print(bytes: &[u8]) {
     let mut stdout = std::io::stdout().lock();
     // A closed pipe (afford ... | head) is not an error worth reporting.
@@ -177,8 +258,10 @@ pub(crate) fn print(bytes: &[u8]) {
 }
 
 fn run_check(paths: &[std::path::PathBuf]) -> Result<(), Error> {
+    // Opened unchecked: check reports every problem itself.
     let session = Session::open(&SessionOptions {
         ontology: paths.to_vec(),
+        unchecked: true,
         ..SessionOptions::default()
     })?;
     let report = check::check(&session.documents, &session.objects, &session.hands);
@@ -232,6 +315,9 @@ fn run_query(
     inputs: &Inputs,
 ) -> Result<(), Error> {
     if list {
+        if let Some(folder) = &inputs.queries {
+            afford::session::check_queries_folder(folder)?;
+        }
         let source = inputs
             .queries
             .clone()
@@ -275,8 +361,74 @@ fn run_query(
         Format::Tsv => OutputFormat::Tsv,
         Format::Json => OutputFormat::Json,
     };
-    print(&write_answer(&answer, output)?);
+    let mut bytes = match (&answer, format) {
+        // A graph has no rows: Turtle for people, JSON-LD for programs, no CSV or TSV.
+        (Answer::Graph(triples), Format::Json) => {
+            let mut sorted = triples.clone();
+            afford::store::sort_triples(&mut sorted);
+            afford::store::serialize_triples(
+                &sorted,
+                RdfFormat::JsonLd {
+                    profile: oxigraph::io::JsonLdProfileSet::empty(),
+                },
+            )?
+        }
+        (Answer::Graph(_), Format::Csv | Format::Tsv) => {
+            return Err(Error::Invalid(format!(
+                "{name}: --format {}: a CONSTRUCT or DESCRIBE answer is a graph, not a table: expected --format table (Turtle) or json (JSON-LD)",
+                if format == Format::Csv { "csv" } else { "tsv" }
+            )));
+        }
+        (Answer::Solutions(solutions), Format::Table) => {
+            write_answer(&Answer::Solutions(readable_numbers(solutions)), output)?
+        }
+        _ => write_answer(&answer, output)?,
+    };
+    // A text file ends in a newline; oxigraph's JSON does not.
+    if bytes.last().is_some_and(|b| *b != b'\n') {
+        bytes.push(b'\n');
+    }
+    print(&bytes);
     Ok(())
+}
+
+/// Decimal and floating-point values as a person reads them in a table (`0.6111`, not
+/// `0.611111111111111111`; never `-0`); the W3C formats keep every digit.
+fn readable_numbers(solutions: &afford::store::Solutions) -> afford::store::Solutions {
+    use oxigraph::model::{Literal, Term};
+    use oxigraph::sparql::QuerySolution;
+    let xsd = afford::ontology::vocab::XSD;
+    let shown = |term: &Option<Term>| -> Option<Term> {
+        let Some(Term::Literal(literal)) = term else {
+            return term.clone();
+        };
+        let datatype = literal.datatype().as_str();
+        let floating = ["decimal", "double", "float"]
+            .iter()
+            .any(|t| datatype == format!("{xsd}{t}"));
+        match literal.value().parse::<f64>() {
+            Ok(value) if floating && value.is_finite() => {
+                let text = if value != 0.0 && value.abs() < 0.0001 {
+                    format!("{value:.3e}")
+                } else {
+                    records::readable(value, 4)
+                };
+                Some(Literal::new_simple_literal(text).into())
+            }
+            _ => term.clone(),
+        }
+    };
+    afford::store::Solutions {
+        variables: solutions.variables.clone(),
+        rows: solutions
+            .rows
+            .iter()
+            .map(|row| {
+                let values: Vec<Option<Term>> = row.values().iter().map(shown).collect();
+                QuerySolution::from((solutions.variables.clone(), values))
+            })
+            .collect(),
+    }
 }
 
 fn looks_like_update(text: &str) -> bool {
@@ -292,20 +444,33 @@ fn run_export(
     graphs: &[Graph],
     inputs: &Inputs,
 ) -> Result<(), Error> {
-    let format = match out.extension().and_then(|e| e.to_str()) {
-        Some("ttl") => RdfFormat::Turtle,
-        Some("nt") => RdfFormat::NTriples,
-        Some("owl") | Some("rdf") | Some("xml") => RdfFormat::RdfXml,
+    let extension = if outputs::is_stdout(out) {
+        Some("ttl")
+    } else {
+        out.extension().and_then(|e| e.to_str())
+    };
+    let format = match extension {
+        Some("ttl") => Some(RdfFormat::Turtle),
+        Some("nt") => Some(RdfFormat::NTriples),
+        Some("owl") | Some("rdf") | Some("xml") => Some(RdfFormat::RdfXml),
+        Some("ofn") => None,
         _ => {
             return Err(Error::Invalid(format!(
-                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML)",
+                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML), .ofn (OWL functional syntax), or - (Turtle on standard output)",
                 out.display()
             )));
         }
     };
     let session = Session::open(&options(inputs, data))?;
-    let bytes = session.store.serialize(graphs, format)?;
-    afford::error::write_atomically(out, &bytes)?;
-    eprintln!("afford: wrote {}", out.display());
-    Ok(())
+    let bytes = match format {
+        Some(format) => session.store.serialize(graphs, format)?,
+        None => {
+            let mut triples =
+                afford::store::export::one_ontology_header(session.store.triples(graphs)?);
+            afford::store::sort_triples(&mut triples);
+            afford::store::export::functional_syntax(&triples)
+                .map_err(|e| Error::Invalid(format!("{}: {e}", out.display())))?
+        }
+    };
+    outputs::write_outputs(&[(out, bytes)])
 }

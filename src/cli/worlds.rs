@@ -144,3 +144,24 @@ pub fn difficulty_text(difficulty: &Difficulty) -> String {
     );
     out
 }
+
+/// Per object: successes of 16, failures by kind and random's expected attempts, as records
+/// (`--format csv|json`).
+pub fn difficulty_records(difficulty: &Difficulty) -> super::records::Records {
+    use super::records::{Cell, Records};
+    let mut records = Records::new(["object", "successes", "failures", "random_attempts"]);
+    for object in &difficulty.objects {
+        let failures: Vec<String> = object
+            .failures
+            .iter()
+            .map(|(kind, n)| format!("{} {n}", kind.name()))
+            .collect();
+        records.push(vec![
+            Cell::text(object.id.clone()),
+            Cell::count(object.successes.len() as u64),
+            Cell::text(failures.join(", ")),
+            Cell::maybe(object.random_attempts, 3),
+        ]);
+    }
+    records
+}

@@ -133,6 +133,19 @@ pub enum LoadError {
         /// The imported ontology.
         iri: String,
     },
+    /// Several files beside the importing one declare the imported ontology.
+    #[error(
+        "{source_name}: owl:imports <{iri}> is declared by several files beside it: {}: expected one (give the one meant with --ontology, or map it in a catalog-v001.xml)",
+        .candidates.join(", ")
+    )]
+    AmbiguousImport {
+        /// The importing file.
+        source_name: String,
+        /// The imported ontology.
+        iri: String,
+        /// The files declaring it.
+        candidates: Vec<String>,
+    },
     /// Ontologies import each other, or one imports itself.
     #[error("{source_name}: owl:imports cycle: {}", arrows(.cycle))]
     ImportCycle {
@@ -682,6 +695,7 @@ fn find_import(
             return read_file(&target).map(Some);
         }
     }
+    let mut candidates: Vec<Document> = Vec::new();
     for file in ontology_files_in(folder)? {
         let key = std::fs::canonicalize(&file).unwrap_or(file.clone());
         let entry = sibling_cache
@@ -690,10 +704,18 @@ fn find_import(
         if let Some(document) = entry
             && declares(document, iri)
         {
-            return Ok(Some(document.clone()));
+            candidates.push(document.clone());
         }
     }
-    Ok(None)
+    // Taking the first of several by name would silently pick one the user may not mean.
+    if candidates.len() > 1 {
+        return Err(LoadError::AmbiguousImport {
+            source_name: importer.source_name.clone(),
+            iri: iri.to_owned(),
+            candidates: candidates.iter().map(|d| d.source_name.clone()).collect(),
+        });
+    }
+    Ok(candidates.pop())
 }
 
 #[cfg(test)]

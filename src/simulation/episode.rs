@@ -82,6 +82,13 @@ pub(crate) fn run(
     run.execute()
 }
 
+/// How far the hand must open for a grasp at `region`: the object's extent across the pads at
+/// the grasp height (m), as an episode measures it before any physics (a position error when
+/// it exceeds the hand's opening).
+pub fn width_to_open(object: &ObjectModel, region: Region, config: &EpisodeConfig) -> f64 {
+    setup(object, region, config).across
+}
+
 fn normal(rng: &mut StdRng) -> f64 {
     // Box-Muller: rand 0.10 has no normal distribution without rand_distr.
     let u1: f64 = 1.0 - rng.random::<f64>();

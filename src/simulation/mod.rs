@@ -50,6 +50,7 @@ use rayon::prelude::*;
 
 use crate::domain::{Grasp, Outcome, Region};
 
+pub use episode::width_to_open;
 pub use gripper::Gripper;
 pub use model::{Geometry, ObjectModel, Part, PartShape, SimulationError};
 pub use svg::render_svg;

@@ -118,3 +118,77 @@ fn sorted_unique<T: ToString + PartialEq>(items: impl Iterator<Item = T>) -> Vec
     items.dedup();
     items
 }
+
+/// Triples that horned-owl could not read as OWL 2 when writing functional syntax.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error(
+    "cannot be written as OWL functional syntax: {unread} triple(s) are not OWL 2 that horned-owl can read{}",
+    if .examples.is_empty() { String::new() } else { format!(" (such as {})", .examples.join("; ")) }
+)]
+pub struct FunctionalSyntaxError {
+    /// How many triples (and blank-node groups) were left unread.
+    pub unread: usize,
+    /// A few of them, as horned-owl shows them.
+    pub examples: Vec<String>,
+}
+
+/// Triples (one ontology, already sorted and with one header) as OWL functional syntax, written
+/// by horned-owl with afford's prefixes. Components are written in horned-owl's order (by kind,
+/// then by value), so the same triples give the same bytes. Refused when any triple is not OWL 2
+/// horned-owl reads, rather than leaving it out silently.
+pub fn functional_syntax(triples: &[Triple]) -> Result<Vec<u8>, FunctionalSyntaxError> {
+    use horned_owl::io::rdf::reader::{ConcreteRDFOntology, IncompleteParse};
+    use horned_owl::model::{AnnotatedComponent, Build, RcStr};
+    use horned_owl::ontology::component_mapped::ComponentMappedOntology;
+    use horned_owl::ontology::set::SetOntology;
+    use std::rc::Rc;
+    let failed = |message: String| FunctionalSyntaxError {
+        unread: 0,
+        examples: vec![message],
+    };
+    let mut ntriples = String::new();
+    for triple in triples {
+        ntriples.push_str(&triple.to_string());
+        ntriples.push_str(" .\n");
+    }
+    let build: Build<RcStr> = Build::new_rc();
+    let config = horned_owl::io::RDFParserConfiguration {
+        common: horned_owl::io::ParserConfiguration::new(&build),
+        format: Some(oxigraph::io::RdfFormat::NTriples),
+    };
+    let mut reader = std::io::BufReader::new(ntriples.as_bytes());
+    let (ontology, incomplete): (
+        ConcreteRDFOntology<RcStr, Rc<AnnotatedComponent<RcStr>>>,
+        IncompleteParse<RcStr>,
+    ) = horned_owl::io::rdf::reader::read(&mut reader, config)
+        .map_err(|e| failed(e.to_string()))?;
+    if !incomplete.is_complete() {
+        let mut examples: Vec<String> = incomplete
+            .simple
+            .iter()
+            .take(3)
+            .map(|t| format!("{:?}", t.triple()))
+            .collect();
+        examples.extend(
+            incomplete
+                .bnode
+                .iter()
+                .take(2)
+                .map(|g| format!("{:?}", g.vec_triple())),
+        );
+        return Err(FunctionalSyntaxError {
+            unread: incomplete.simple.len() + incomplete.bnode.len(),
+            examples,
+        });
+    }
+    let set: SetOntology<RcStr> = ontology.into();
+    let mapped: ComponentMappedOntology<RcStr, Rc<AnnotatedComponent<RcStr>>> = set.into();
+    let mut mapping = curie::PrefixMapping::default();
+    for (prefix, namespace) in crate::ontology::vocab::PREFIXES {
+        mapping
+            .add_prefix(prefix, namespace)
+            .expect("afford's prefixes are valid");
+    }
+    horned_owl::io::ofn::writer::write(Vec::new(), &mapped, Some(&mapping))
+        .map_err(|e| failed(e.to_string()))
+}

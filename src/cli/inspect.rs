@@ -1,0 +1,193 @@
+//! The commands that look at one object: one simulated episode, and its voting table.
+
+use super::args::{Inputs, ReportFormat, VotingArgs, WorldArgs};
+use super::outputs::{check_outputs, is_stdout, write_outputs};
+use super::records::{Cell, Records, fixed, json_text};
+use super::{options, report, worlds};
+use afford::Error;
+use afford::domain::{Force, Grasp, Region};
+use afford::session::Session;
+use afford::simulation;
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+use std::path::{Path, PathBuf};
+
+pub fn simulate(
+    object: &str,
+    region: &str,
+    force: &str,
+    render: Option<&Path>,
+    format: ReportFormat,
+    world: &WorldArgs,
+    inputs: &Inputs,
+) -> Result<(), Error> {
+    let region: Region = region.parse()?;
+    let force: Force = force.parse()?;
+    if let Some(path) = render {
+        let svg = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+        if !svg && !is_stdout(path) {
+            return Err(Error::Invalid(format!(
+                "{}: --render draws SVG: expected a .svg file, or - for standard output",
+                path.display()
+            )));
+        }
+        check_outputs(&[path])?;
+    }
+    let session = Session::open(&options(inputs, &[]))?;
+    // Any loaded object, whatever its catalogue.
+    let entry = session.objects.find(object)?;
+    let model = entry.model()?;
+    let hand = session.hands.select(world.hand.hand.as_deref())?;
+    let mut config = super::commands::episode_config(world, &hand);
+    config.record_frames = render.is_some();
+    let episode = simulation::simulate(&model, Grasp::new(region, force), &config)
+        .map_err(|e| Error::Invalid(format!("object <{}>: {e}", entry.iri.as_str())))?;
+    let stdout_taken = render.is_some_and(is_stdout);
+    let text = match format {
+        ReportFormat::Table => format!(
+            "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {} N per finger\noutcome        {}\ncause          {}\nlift height    {} m\nslip           {} m\npeak force     {} N\nsteps          {}\n",
+            hand.id,
+            fixed(episode.force_newtons, 2),
+            episode.outcome,
+            episode.cause,
+            fixed(episode.lift_height_m, 4),
+            fixed(episode.slip_m, 4),
+            fixed(episode.peak_force_n, 2),
+            episode.steps
+        ),
+        _ => {
+            let mut records = Records::new([
+                "object",
+                "hand",
+                "region",
+                "force",
+                "force_newtons",
+                "outcome",
+                "cause",
+                "lift_height_m",
+                "slip_m",
+                "peak_force_n",
+                "steps",
+            ]);
+            records.push(vec![
+                Cell::text(object),
+                Cell::text(hand.id.clone()),
+                Cell::text(region.name()),
+                Cell::text(force.name()),
+                Cell::number(episode.force_newtons, 4),
+                Cell::text(episode.outcome.name()),
+                Cell::text(episode.cause.clone()),
+                Cell::number(episode.lift_height_m, 6),
+                Cell::number(episode.slip_m, 6),
+                Cell::number(episode.peak_force_n, 4),
+                Cell::count(u64::from(episode.steps)),
+            ]);
+            match format {
+                ReportFormat::Json => {
+                    let rows = records.json_rows();
+                    json_text(&rows[0])
+                }
+                _ => records.csv(),
+            }
+        }
+    };
+    report(&text, stdout_taken);
+    if let Some(path) = render {
+        write_outputs(&[(path, simulation::render_svg(&model, &episode).into_bytes())])?;
+    }
+    Ok(())
+}
+
+pub fn vote(
+    object: &str,
+    data: &[PathBuf],
+    voting: &VotingArgs,
+    seed: u64,
+    outcomes: Option<&Path>,
+    format: ReportFormat,
+    inputs: &Inputs,
+) -> Result<(), Error> {
+    use afford::policy::voting::{VotingPolicy, vote_table_text};
+    use afford::policy::{Perceived, Policy, Situation};
+    let voting_options = super::commands::policy_options(false, voting)?;
+    let session = Session::open(&options(inputs, data))?;
+    let perceived: &Perceived = &worlds::perceived_object(&session, outcomes, object)?;
+    let mut policy = VotingPolicy::new(
+        &session.queries,
+        voting_options.terms,
+        voting_options.ties,
+        voting_options.no_repeat,
+    )?;
+    let rows = policy.votes(&session.store, &perceived.shape, &perceived.size)?;
+    let mut rng = StdRng::seed_from_u64(seed);
+    let choice = policy.choose(
+        &Situation {
+            store: &session.store,
+            object: perceived,
+            tried: &[],
+        },
+        &mut rng,
+    )?;
+    let text = match format {
+        ReportFormat::Table => {
+            let mut out = format!(
+                "object {object} · terms {} · ties {}\n",
+                voting_options.terms, voting_options.ties
+            );
+            out += &vote_table_text(&rows, choice.grasp, voting_options.terms);
+            out += &format!("chosen: {} ({})\n", choice.grasp, choice.reason);
+            out
+        }
+        _ => {
+            let mut records = Records::new(["region", "force"]);
+            for term in ["g", "sh", "sz", "shsz"] {
+                records.columns.extend([
+                    format!("{term}_successes"),
+                    format!("{term}_attempts"),
+                    format!("{term}_p"),
+                ]);
+            }
+            records
+                .columns
+                .extend(["v".to_owned(), "chosen".to_owned()]);
+            for row in &rows {
+                let mut cells = vec![
+                    Cell::text(row.grasp.region.name()),
+                    Cell::text(row.grasp.force.name()),
+                ];
+                for term in row.terms() {
+                    cells.extend([
+                        Cell::count(term.successes),
+                        Cell::count(term.attempts),
+                        Cell::number(term.probability, 6),
+                    ]);
+                }
+                cells.push(Cell {
+                    text: format!("{:e}", row.vote),
+                    json: serde_json::json!(row.vote),
+                });
+                let chosen = row.grasp == choice.grasp;
+                cells.push(Cell {
+                    text: chosen.to_string(),
+                    json: serde_json::Value::Bool(chosen),
+                });
+                records.push(cells);
+            }
+            match format {
+                ReportFormat::Json => json_text(&serde_json::json!({
+                    "object": object,
+                    "terms": voting_options.terms.to_string(),
+                    "ties": voting_options.ties.to_string(),
+                    "chosen": choice.grasp.to_string(),
+                    "reason": choice.reason,
+                    "grasps": records.json_rows(),
+                })),
+                _ => records.csv(),
+            }
+        }
+    };
+    report(&text, false);
+    Ok(())
+}
