@@ -7,7 +7,7 @@ use crate::error::Error;
 use crate::hands::Hands;
 use crate::ontology::check;
 use crate::ontology::load::{self, Document, LoadError};
-use crate::ontology::vocab::GRASPING_ONTOLOGY;
+use crate::ontology::vocab::{GRASPING, GRASPING_ONTOLOGY, OWL, RDF};
 use crate::store::queries::EMBEDDED;
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore};
@@ -88,10 +88,18 @@ fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>,
     }
     let mut all = paths.to_vec();
     all.extend(files.iter().cloned());
+    // The grasping ontology itself, or a file holding its classes (a merged export).
+    let object_type = format!("{GRASPING}ObjectType");
+    let (rdf_type, owl_class) = (format!("{RDF}type"), format!("{OWL}Class"));
     let holds_grasping = |documents: &[Document]| {
-        documents
-            .iter()
-            .any(|d| load::declares(d, GRASPING_ONTOLOGY))
+        documents.iter().any(|d| {
+            load::declares(d, GRASPING_ONTOLOGY)
+                || d.triples.iter().any(|t| {
+                    t.subject.to_string() == format!("<{object_type}>")
+                        && t.predicate.as_str() == rdf_type
+                        && t.object.to_string() == format!("<{owl_class}>")
+                })
+        })
     };
     match load::load_with_imports(&all) {
         Ok(documents) if holds_grasping(&documents) => Ok(documents),

@@ -256,7 +256,9 @@ fn repeated_functional(documents: &[Document], triples: &[&Triple]) -> Vec<Strin
             let entry = values
                 .entry((subject.as_str().to_owned(), triple.predicate.as_str()))
                 .or_default();
-            if !entry.contains(&&triple.object) {
+            // The same number written twice (0.050 and 0.05, from two copies of one file) is
+            // one value.
+            if !entry.iter().any(|t| same_value(t, &triple.object)) {
                 entry.push(&triple.object);
             }
         }
@@ -277,6 +279,20 @@ fn repeated_functional(documents: &[Document], triples: &[&Triple]) -> Vec<Strin
             )
         })
         .collect()
+}
+
+/// True when two terms are the same value: equal, or literals of the same number.
+fn same_value(a: &Term, b: &Term) -> bool {
+    match (a, b) {
+        (Term::Literal(x), Term::Literal(y)) => {
+            x == y
+                || matches!(
+                    (x.value().trim().parse::<f64>(), y.value().trim().parse::<f64>()),
+                    (Ok(p), Ok(q)) if p == q
+                )
+        }
+        _ => a == b,
+    }
 }
 
 /// A value of a data property whose declared range is numeric (`rdfs:range xsd:decimal`) that is
