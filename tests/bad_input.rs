@@ -63,14 +63,14 @@ fn an_output_that_cannot_be_written_leaves_none_of_the_others() {
     ]);
     assert_bad_input(
         &run,
-        &["afford: no/such/folder/kb.ttl: cannot write: No such file or directory (os error 2)"],
+        &["afford: no/such/folder/kb.ttl: cannot write: the folder no/such/folder does not exist"],
         &[&csv, "no/such/folder/kb.ttl"],
     );
     let csv = outputs.path("dataset.csv");
     let run = afford(&["dataset", "--out", &csv, "--ttl", "no/such/folder/kb.ttl"]);
     assert_bad_input(
         &run,
-        &["afford: no/such/folder/kb.ttl: cannot write: No such file or directory (os error 2)"],
+        &["afford: no/such/folder/kb.ttl: cannot write: the folder no/such/folder does not exist"],
         &[&csv],
     );
     outputs.assert_empty();

@@ -144,7 +144,7 @@ fn a_hand_with_a_negative_force_is_refused_naming_it_and_the_expectation() {
     assert_bad_input(&run, &[expected], &[]);
     let run = afford(&["check", "ontology", &file]);
     assert_bad_input(&run, &[expected, "afford: check found 1 problem(s)"], &[]);
-    // The other hands of the same ontology still run.
+    // An ontology check reports is refused by every command, even for another of its hands.
     let run = afford(&[
         "dataset",
         "--ontology",
@@ -154,5 +154,5 @@ fn a_hand_with_a_negative_force_is_refused_naming_it_and_the_expectation() {
         "--hand",
         "franka-hand",
     ]);
-    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert_bad_input(&run, &[expected], &[]);
 }

@@ -26,3 +26,7 @@ mod catalogues;
 mod hands;
 // Physics at its stated tolerance, on the catalogue's objects through the adapter.
 mod physics;
+// A new user's first runs from a folder outside the repository (issue 14).
+mod new_user;
+// Completions, man page, --version, --format, -o, OFN export, error prefix (issue 14).
+mod conventions;

@@ -219,7 +219,9 @@ fn unwritable_output_path() {
     let run = afford(&["export", "--out", "no/such/folder/store.ttl"]);
     assert_bad_input(
         &run,
-        &["afford: no/such/folder/store.ttl: cannot write: No such file or directory (os error 2)"],
+        &[
+            "afford: no/such/folder/store.ttl: cannot write: the folder no/such/folder does not exist",
+        ],
         &["no/such/folder/store.ttl"],
     );
     assert!(!crate::util::root().join("no").exists());
@@ -233,7 +235,7 @@ fn unknown_output_format_writes_nothing() {
     assert_bad_input(
         &run,
         &[&format!(
-            "afford: {out}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML)"
+            "afford: {out}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML), .ofn (OWL functional syntax), or - (Turtle on standard output)"
         )],
         &[&out],
     );

@@ -220,14 +220,19 @@ pub fn usage_error_line(error: &clap::Error) -> String {
         .unwrap_or_default()
         .trim_start_matches("error: ")
         .to_owned();
-    let tips: Vec<&str> = lines
-        .map(str::trim)
-        .filter_map(|line| line.strip_prefix("tip: "))
-        .collect();
+    let mut line = first;
+    let mut tips: Vec<&str> = Vec::new();
+    for rest in lines.map(str::trim) {
+        if rest.starts_with("[possible values") {
+            line = format!("{line} {rest}");
+        } else if let Some(tip) = rest.strip_prefix("tip: ") {
+            tips.push(tip);
+        }
+    }
     if tips.is_empty() {
-        first
+        line
     } else {
-        format!("{first} ({})", tips.join("; "))
+        format!("{line} ({})", tips.join("; "))
     }
 }
 
