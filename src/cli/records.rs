@@ -201,7 +201,7 @@ mod tests {
     fn no_negative_zero_and_no_run_of_digits() {
         assert_eq!(fixed(-0.00001, 4), "0.0000");
         assert_eq!(fixed(-0.5, 1), "-0.5");
-        assert_eq!(readable(0.611111111111111111, 4), "0.6111");
+        assert_eq!(readable(11.0 / 18.0, 4), "0.6111");
         assert_eq!(readable(2.5, 4), "2.5");
         assert_eq!(readable(-0.0, 4), "0");
         assert_eq!(readable(3.0, 4), "3");
