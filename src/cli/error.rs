@@ -112,7 +112,7 @@ impl fmt::Display for CliError {
             ),
             CliError::ExportFormat { path } => write!(
                 f,
-                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML)",
+                "{}: unknown output format: expected .ttl (Turtle), .nt (N-Triples), .owl or .rdf (RDF/XML), .ofn (OWL functional syntax), or - (Turtle on standard output)",
                 path.display()
             ),
             CliError::CheckFailed { problems } => write!(f, "check found {problems} problem(s)"),

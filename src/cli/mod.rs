@@ -4,15 +4,20 @@ pub mod args;
 mod commands;
 mod error;
 mod explain;
+mod inspect;
+mod objects;
 mod outputs;
+mod records;
 mod visit;
 mod worlds;
 
+use afford::Error;
 use afford::session::{Session, SessionOptions};
 use afford::store::queries::{self, QuerySource};
 use afford::store::results::{OutputFormat, write_answer};
-use afford::store::{Graph, Query};
+use afford::store::{Answer, Graph, Query};
 use args::{Cli, Command, Format, Inputs};
+use clap::CommandFactory;
 pub use error::CliError;
 use oxigraph::io::RdfFormat;
 use std::io::Write;
@@ -44,6 +49,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             only_inferred,
             inputs,
         } => {
+            outputs::check_outputs(&[&out])?;
             let graphs: &[Graph] = if only_inferred {
                 &[Graph::Inferred]
             } else if without_inferred {
@@ -58,20 +64,34 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             region,
             force,
             render,
+            format,
             world,
             inputs,
-        } => commands::simulate(&object, &region, &force, render.as_deref(), &world, &inputs),
+        } => inspect::simulate(
+            &objects::object_id(&object),
+            &region,
+            &force,
+            render.as_deref(),
+            format,
+            &world,
+            &inputs,
+        )
+        .map_err(CliError::from),
         Command::Dataset {
             out,
             ttl,
+            format,
             outcomes,
             world,
             objects,
             inputs,
         } => commands::dataset(
-            out.as_deref(),
-            ttl.as_deref(),
-            outcomes.as_deref(),
+            commands::DatasetArgs {
+                out: out.as_deref(),
+                ttl: ttl.as_deref(),
+                format,
+                outcomes: outcomes.as_deref(),
+            },
             &world,
             &objects,
             &inputs,
@@ -89,6 +109,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             out,
             save_kb,
             save_inferred,
+            format,
             hybrid,
             inputs,
         } => commands::experiment(
@@ -108,6 +129,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 out,
                 save_kb,
                 save_inferred,
+                format,
             },
             &inputs,
         ),
@@ -117,8 +139,18 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             voting,
             seed,
             outcomes,
+            format,
             inputs,
-        } => commands::vote(&object, &data, &voting, seed, outcomes.as_deref(), &inputs),
+        } => inspect::vote(
+            &objects::object_id(&object),
+            &data,
+            &voting,
+            seed,
+            outcomes.as_deref(),
+            format,
+            &inputs,
+        )
+        .map_err(CliError::from),
         Command::Explain {
             object,
             data,
@@ -130,7 +162,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             inputs,
         } => explain::explain(
             explain::ExplainArgs {
-                object: &object,
+                object: &objects::object_id(&object),
                 data: &data,
                 approach,
                 voting: &voting,
@@ -158,6 +190,53 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             hand.hand.as_deref(),
             &inputs,
         ),
+        Command::Objects {
+            objects,
+            format,
+            inputs,
+        } => objects::list(&objects, format, &inputs).map_err(CliError::from),
+        Command::Completions { shell } => {
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "afford", &mut out);
+            print(&out);
+            Ok(())
+        }
+        Command::Man => {
+            let mut out = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut out)
+                .map_err(|error| Error::Write {
+                    path: "standard output".to_owned(),
+                    error,
+                })?;
+            print(&out);
+            Ok(())
+        }
+    }
+}
+
+/// clap's error as one line: its message, and its tip when it has one (a similar name).
+pub fn usage_error_line(error: &clap::Error) -> String {
+    let text = error.render().to_string();
+    let mut lines = text.lines();
+    let first = lines
+        .next()
+        .unwrap_or_default()
+        .trim_start_matches("error: ")
+        .to_owned();
+    let mut line = first;
+    let mut tips: Vec<&str> = Vec::new();
+    for rest in lines.map(str::trim) {
+        if rest.starts_with("[possible values") {
+            line = format!("{line} {rest}");
+        } else if let Some(tip) = rest.strip_prefix("tip: ") {
+            tips.push(tip);
+        }
+    }
+    if tips.is_empty() {
+        line
+    } else {
+        format!("{line} ({})", tips.join("; "))
     }
 }
 
@@ -170,6 +249,16 @@ pub(crate) fn options(inputs: &Inputs, data: &[std::path::PathBuf]) -> SessionOp
     }
 }
 
+/// Print `text` where the report goes: standard output, or standard error when an output file
+/// is standard output (`--out -`), so that the file's bytes are alone there.
+pub(crate) fn report(text: &str, stdout_taken: bool) {
+    if stdout_taken {
+        eprint!("{text}");
+    } else {
+        print(text.as_bytes());
+    }
+}
+
 pub(crate) fn print(bytes: &[u8]) {
     let mut stdout = std::io::stdout().lock();
     // A closed pipe (afford ... | head) is not an error worth reporting.
@@ -178,8 +267,10 @@ pub(crate) fn print(bytes: &[u8]) {
 }
 
 fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
+    // Opened unchecked: check reports every problem itself.
     let session = Session::open(&SessionOptions {
         ontology: paths.to_vec(),
+        unchecked: true,
         ..SessionOptions::default()
     })?;
     let report = session.check();
@@ -232,6 +323,9 @@ fn run_query(
     inputs: &Inputs,
 ) -> Result<(), CliError> {
     if list {
+        if let Some(folder) = &inputs.queries {
+            afford::session::check_queries_folder(folder)?;
+        }
         let source = inputs
             .queries
             .clone()
@@ -271,8 +365,79 @@ fn run_query(
         Format::Tsv => OutputFormat::Tsv,
         Format::Json => OutputFormat::Json,
     };
-    print(&write_answer(&answer, output)?);
+    let mut bytes = match (&answer, format) {
+        // A graph has no rows: Turtle for people, JSON-LD for programs, no CSV or TSV.
+        (Answer::Graph(triples), Format::Json) => {
+            let mut sorted = triples.clone();
+            afford::store::sort_triples(&mut sorted);
+            afford::store::serialize_triples(
+                &sorted,
+                RdfFormat::JsonLd {
+                    profile: oxigraph::io::JsonLdProfileSet::empty(),
+                },
+            )?
+        }
+        (Answer::Graph(_), Format::Csv | Format::Tsv) => {
+            return Err(afford::error::OutputError::GraphAsTable {
+                name: name.to_owned(),
+                format: if format == Format::Csv {
+                    "--format csv"
+                } else {
+                    "--format tsv"
+                },
+            }
+            .into());
+        }
+        (Answer::Solutions(solutions), Format::Table) => {
+            write_answer(&Answer::Solutions(readable_numbers(solutions)), output)?
+        }
+        _ => write_answer(&answer, output)?,
+    };
+    // A text file ends in a newline; oxigraph's JSON does not.
+    if bytes.last().is_some_and(|b| *b != b'\n') {
+        bytes.push(b'\n');
+    }
+    print(&bytes);
     Ok(())
+}
+
+/// Decimal and floating-point values as a person reads them in a table (`0.6111`, not
+/// `0.611111111111111111`; never `-0`); the W3C formats keep every digit.
+fn readable_numbers(solutions: &afford::store::Solutions) -> afford::store::Solutions {
+    use oxigraph::model::{Literal, Term};
+    use oxigraph::sparql::QuerySolution;
+    let xsd = afford::ontology::vocab::XSD;
+    let shown = |term: &Option<Term>| -> Option<Term> {
+        let Some(Term::Literal(literal)) = term else {
+            return term.clone();
+        };
+        let datatype = literal.datatype().as_str();
+        let floating = ["decimal", "double", "float"]
+            .iter()
+            .any(|t| datatype == format!("{xsd}{t}"));
+        match literal.value().parse::<f64>() {
+            Ok(value) if floating && value.is_finite() => {
+                let text = if value != 0.0 && value.abs() < 0.0001 {
+                    format!("{value:.3e}")
+                } else {
+                    records::readable(value, 4)
+                };
+                Some(Literal::new_simple_literal(text).into())
+            }
+            _ => term.clone(),
+        }
+    };
+    afford::store::Solutions {
+        variables: solutions.variables.clone(),
+        rows: solutions
+            .rows
+            .iter()
+            .map(|row| {
+                let values: Vec<Option<Term>> = row.values().iter().map(shown).collect();
+                QuerySolution::from((solutions.variables.clone(), values))
+            })
+            .collect(),
+    }
 }
 
 fn looks_like_update(text: &str) -> bool {
@@ -288,10 +453,16 @@ fn run_export(
     graphs: &[Graph],
     inputs: &Inputs,
 ) -> Result<(), CliError> {
-    let format = match out.extension().and_then(|e| e.to_str()) {
-        Some("ttl") => RdfFormat::Turtle,
-        Some("nt") => RdfFormat::NTriples,
-        Some("owl") | Some("rdf") | Some("xml") => RdfFormat::RdfXml,
+    let extension = if outputs::is_stdout(out) {
+        Some("ttl")
+    } else {
+        out.extension().and_then(|e| e.to_str())
+    };
+    let format = match extension {
+        Some("ttl") => Some(RdfFormat::Turtle),
+        Some("nt") => Some(RdfFormat::NTriples),
+        Some("owl") | Some("rdf") | Some("xml") => Some(RdfFormat::RdfXml),
+        Some("ofn") => None,
         _ => {
             return Err(CliError::ExportFormat {
                 path: out.to_path_buf(),
@@ -299,8 +470,19 @@ fn run_export(
         }
     };
     let session = Session::open(&options(inputs, data))?;
-    let bytes = session.store.serialize(graphs, format)?;
-    afford::error::write_atomically(out, &bytes)?;
-    eprintln!("afford: wrote {}", out.display());
-    Ok(())
+    let bytes = match format {
+        Some(format) => session.store.serialize(graphs, format)?,
+        None => {
+            let mut triples =
+                afford::store::export::one_ontology_header(session.store.triples(graphs)?);
+            afford::store::sort_triples(&mut triples);
+            afford::store::export::functional_syntax(&triples)
+                .map_err(|e| afford::error::OutputError::FunctionalSyntax {
+                    path: out.display().to_string(),
+                    message: e.to_string(),
+                })
+                .map_err(Error::from)?
+        }
+    };
+    Ok(outputs::write_outputs(&[(out, bytes)])?)
 }

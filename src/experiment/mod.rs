@@ -341,8 +341,13 @@ where
                 let runner = runner
                     .as_mut()
                     .map_err(|e| crate::error::EngineError::Worker { message: e.clone() })?;
-                let record =
-                    runner.run(perceived, world, order, config.cap, (config.seed, index as u64))?;
+                let record = runner.run(
+                    perceived,
+                    world,
+                    order,
+                    config.cap,
+                    (config.seed, index as u64),
+                )?;
                 progress();
                 Ok((record, std::mem::take(&mut runner.timings)))
             },

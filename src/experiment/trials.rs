@@ -58,16 +58,14 @@ pub fn parse(source_name: &str, text: &str) -> Result<Vec<TrialRecord>, TrialsEr
                 Some(number) => (number, true),
                 None => (word, false),
             };
-            let value: usize = number
-                .parse()
-                .ok()
-                .filter(|v| *v >= 1)
-                .ok_or_else(|| {
-                    error(
-                        line_number,
-                        format!("expected a number of attempts (1 or more, + if capped), found `{word}`"),
-                    )
-                })?;
+            let value: usize = number.parse().ok().filter(|v| *v >= 1).ok_or_else(|| {
+                error(
+                    line_number,
+                    format!(
+                        "expected a number of attempts (1 or more, + if capped), found `{word}`"
+                    ),
+                )
+            })?;
             attempts.push(value);
             capped.push(cap);
         }

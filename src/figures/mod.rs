@@ -239,7 +239,9 @@ fn visits_protocol(
 
 /// Where a curve's trials are kept: `trials/<curve>.txt` in the figures' folder.
 pub fn trials_path(out_dir: &Path, spec: &CurveSpec) -> std::path::PathBuf {
-    out_dir.join("trials").join(format!("{}.txt", spec.file_stem()))
+    out_dir
+        .join("trials")
+        .join(format!("{}.txt", spec.file_stem()))
 }
 
 /// Run every figure's curves (each distinct curve once), write the files, return report.md.

@@ -158,6 +158,7 @@ fn find_import(
             return read_file(&target).map(Some);
         }
     }
+    let mut candidates: Vec<Document> = Vec::new();
     for file in ontology_files_in(folder)? {
         let key = std::fs::canonicalize(&file).unwrap_or(file.clone());
         let entry = sibling_cache
@@ -166,10 +167,18 @@ fn find_import(
         if let Some(document) = entry
             && declares(document, iri)
         {
-            return Ok(Some(document.clone()));
+            candidates.push(document.clone());
         }
     }
-    Ok(None)
+    // Taking the first of several by name would silently pick one the user may not mean.
+    if candidates.len() > 1 {
+        return Err(LoadError::AmbiguousImport {
+            source_name: importer.source_name.clone(),
+            iri: iri.to_owned(),
+            candidates: candidates.iter().map(|d| d.source_name.clone()).collect(),
+        });
+    }
+    Ok(candidates.pop())
 }
 
 #[cfg(test)]

@@ -73,6 +73,19 @@ pub enum LoadError {
         /// The imported ontology.
         iri: String,
     },
+    /// Several files beside the importing one declare the imported ontology.
+    #[error(
+        "{source_name}: owl:imports <{iri}> is declared by several files beside it: {}: expected one (give the one meant as an ontology file, or map it in a catalog-v001.xml)",
+        .candidates.join(", ")
+    )]
+    AmbiguousImport {
+        /// The importing file.
+        source_name: String,
+        /// The imported ontology.
+        iri: String,
+        /// The files declaring it.
+        candidates: Vec<String>,
+    },
     /// Ontologies import each other, or one imports itself.
     #[error("{source_name}: owl:imports cycle: {}", cycles::arrows(.cycle))]
     ImportCycle {

@@ -25,6 +25,13 @@ const PENETRATION_BOUND_M: f64 = 0.01;
 /// Faster than this, the object has been flung by a solver blow-up (m/s).
 const SPEED_BOUND_M_S: f64 = 10.0;
 
+/// How far the hand must open for a grasp at `region`: the object's extent across the pads at
+/// the grasp height (m), as an episode measures it before any physics (a position error when
+/// it exceeds the hand's opening).
+pub fn width_to_open(object: &ObjectModel, region: Region, config: &EpisodeConfig) -> f64 {
+    setup::setup(object, region, config).across
+}
+
 pub(crate) fn run(
     object: &ObjectModel,
     region: Region,
