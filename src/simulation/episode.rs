@@ -6,6 +6,7 @@ use rapier3d::math::{Pose, Rotation, Vector};
 
 use super::gripper::Gripper;
 use super::model::ObjectModel;
+use super::quality::Contact;
 use super::world::{self, Placement, Solver, World, a3, v3};
 use super::{BoxPose, Episode, EpisodeConfig, Frame, Phase};
 use crate::domain::{Outcome, Region};
@@ -311,6 +312,8 @@ struct Runner<'a> {
     lift_height_m: f64,
     slip_m: f64,
     penetration_m: f64,
+    /// The pads' contacts on the object at the end of the squeeze.
+    squeeze_contacts: Vec<Contact>,
     /// Deeper than this into a part, a contact has broken down (m): the fixed bound, or half
     /// the part's thinnest extent, past which a pad is going through it.
     penetration_bounds: Vec<f64>,
@@ -354,6 +357,7 @@ impl<'a> Runner<'a> {
             lift_height_m: 0.0,
             slip_m: 0.0,
             penetration_m: 0.0,
+            squeeze_contacts: Vec::new(),
             penetration_bounds: object
                 .parts()
                 .iter()
@@ -382,6 +386,7 @@ impl<'a> Runner<'a> {
             penetration_m: self.penetration_m,
             steps: self.steps,
             frames: self.frames,
+            squeeze_contacts: self.squeeze_contacts,
         }
     }
 
@@ -673,6 +678,7 @@ impl<'a> Runner<'a> {
             forces = self.step()?;
         }
         self.record();
+        self.squeeze_contacts = self.world.pad_contacts();
         self.grip_force_n = (forces[0] + forces[1]) / 2.0;
         if let Some(i) = (0..2).find(|&i| forces[i] < TOUCH_SHARE * self.force_n) {
             return Err(Stop(

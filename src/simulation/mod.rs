@@ -40,6 +40,7 @@
 mod episode;
 mod gripper;
 mod model;
+pub mod quality;
 mod svg;
 mod world;
 
@@ -267,6 +268,9 @@ pub struct Episode {
     pub steps: u32,
     /// Snapshots, when [`EpisodeConfig::record_frames`] is set.
     pub frames: Vec<Frame>,
+    /// The pads' contacts on the object at the end of the squeeze (empty when the episode
+    /// ended before it), for [`quality::grasp_quality`]; measured, never fed back.
+    pub squeeze_contacts: Vec<quality::Contact>,
 }
 
 /// Runs one grasp attempt of `grasp` on `object`.

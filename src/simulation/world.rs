@@ -16,6 +16,7 @@ use rapier3d::pipeline::PhysicsWorld;
 
 use super::gripper::Gripper;
 use super::model::{ObjectModel, PartShape};
+use super::quality::Contact;
 
 /// Friction given to every collider but the object's. With the `Min` combine rule on all
 /// colliders a pair takes the smaller coefficient, so each pair involving the object uses the
@@ -250,6 +251,50 @@ impl World {
     /// The palm's force on the object over the last step.
     pub fn palm_force(&self) -> f64 {
         self.force_from(self.palm_collider)
+    }
+
+    /// Where the pads pressed on the object over the last step, relative to its centre of mass:
+    /// every manifold point the solver used with a positive impulse, the unit direction of the
+    /// pad's push on the object and the pair's friction coefficient. Read only, for the grasp's
+    /// quality ([`super::quality`]); it changes nothing in the world.
+    pub fn pad_contacts(&self) -> Vec<Contact> {
+        let com = self.physics.bodies[self.object].center_of_mass();
+        let mut contacts = Vec::new();
+        for pad in self.pads {
+            for &part in &self.object_colliders {
+                let Some(pair) = self.physics.narrow_phase.contact_pair(pad, part) else {
+                    continue;
+                };
+                // The manifold normal points out of the pair's first collider.
+                let pad_first = pair.collider1 == pad;
+                let sign = if pad_first { 1.0f32 } else { -1.0 };
+                let pad_pose = self.physics.colliders[pad].position();
+                for manifold in pair.manifolds() {
+                    let normal = manifold.data.normal * sign;
+                    for solver in &manifold.data.solver_contacts {
+                        let index = solver.contact_indices()[0] as usize;
+                        let Some(point) = manifold.points.get(index) else {
+                            continue;
+                        };
+                        if point.data.impulse <= 0.0 {
+                            continue;
+                        }
+                        let local = if pad_first {
+                            point.local_p1
+                        } else {
+                            point.local_p2
+                        };
+                        let world = pad_pose.transform_point(local);
+                        contacts.push(Contact {
+                            point: a3(world - com),
+                            normal: a3(normal),
+                            friction: f64::from(manifold.data.friction),
+                        });
+                    }
+                }
+            }
+        }
+        contacts
     }
 
     /// Deepest penetration (m, positive) of each of the object's parts into anything, among the
