@@ -6,6 +6,7 @@ use crate::domain::{Grasp, Outcome};
 use crate::error::Error;
 use crate::experiment::OutcomeTable;
 use crate::ontology::vocab::local_name;
+use crate::simulation::quality::{self, GraspQuality};
 use crate::simulation::{self, Episode, EpisodeConfig};
 
 /// One simulated instance of the training set.
@@ -17,6 +18,8 @@ pub struct Instance {
     pub grasp: Grasp,
     /// What happened.
     pub episode: Episode,
+    /// Epsilon and volume of the wrench space of the squeeze's contacts (measured only).
+    pub quality: GraspQuality,
 }
 
 /// The simulated training set.
@@ -37,16 +40,19 @@ impl Dataset {
         let instances = simulation::simulate_all(&models, config)
             .into_iter()
             .map(|(object, grasp, episode)| {
-                let episode = episode.map_err(|e| {
-                    Error::Invalid(format!(
-                        "object <{}>: {e}",
-                        catalogue.objects[object].iri.as_str()
-                    ))
-                })?;
+                let iri = catalogue.objects[object].iri.as_str();
+                let episode =
+                    episode.map_err(|e| Error::Invalid(format!("object <{iri}>: {e}")))?;
+                let quality = quality::grasp_quality(
+                    &episode.squeeze_contacts,
+                    quality::characteristic_length(&models[object]),
+                )
+                .map_err(|e| Error::Invalid(format!("object <{iri}>, grasp {grasp}: {e}")))?;
                 Ok(Instance {
                     object,
                     grasp,
                     episode,
+                    quality,
                 })
             })
             .collect::<Result<Vec<_>, Error>>()?;
@@ -67,7 +73,7 @@ impl Dataset {
 
     /// The CSV of the design:
     /// `object,shape,size,region,force,force_newtons,mass_kg,friction,outcome,lift_height_m,slip_m,peak_force_n`
-    /// and, after those, `steps,cause`.
+    /// and, after those, `epsilon,volume` (the grasp's quality), `steps,cause`.
     pub fn to_csv(&self, catalogue: &Catalogue) -> Result<Vec<u8>, Error> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         let csv_error = |e: csv::Error| Error::Invalid(format!("dataset CSV: {e}"));
@@ -85,6 +91,8 @@ impl Dataset {
                 "lift_height_m",
                 "slip_m",
                 "peak_force_n",
+                "epsilon",
+                "volume",
                 "steps",
                 "cause",
             ])
@@ -111,6 +119,8 @@ impl Dataset {
                     format!("{:.4}", episode.lift_height_m),
                     format!("{:.4}", episode.slip_m),
                     format!("{:.3}", episode.peak_force_n),
+                    format!("{:.6}", instance.quality.epsilon),
+                    format!("{:.6}", instance.quality.volume),
                     episode.steps.to_string(),
                     episode.cause.clone(),
                 ])

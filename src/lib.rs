@@ -14,6 +14,7 @@ pub mod knowledge;
 pub mod ontology;
 pub mod outcomes;
 pub mod policy;
+pub mod quality_report;
 pub mod report;
 pub mod rules;
 pub mod session;

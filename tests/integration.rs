@@ -26,3 +26,5 @@ mod catalogues;
 mod hands;
 // Physics at its stated tolerance, on the catalogue's objects through the adapter.
 mod physics;
+// Grasp quality from contacts: epsilon and volume in `dataset` and `simulate`.
+mod quality;

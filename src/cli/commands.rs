@@ -78,8 +78,13 @@ pub fn simulate(
     config.record_frames = render.is_some();
     let episode = simulation::simulate(&model, Grasp::new(region, force), &config)
         .map_err(|e| Error::Invalid(format!("object <{}>: {e}", entry.iri.as_str())))?;
+    let quality = simulation::quality::grasp_quality(
+        &episode.squeeze_contacts,
+        simulation::quality::characteristic_length(&model),
+    )
+    .map_err(|e| Error::Invalid(format!("object <{}>: {e}", entry.iri.as_str())))?;
     let out = format!(
-        "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {:.2} N per finger\noutcome        {}\ncause          {}\nlift height    {:.4} m\nslip           {:.4} m\npeak force     {:.2} N\nsteps          {}\n",
+        "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {:.2} N per finger\noutcome        {}\ncause          {}\nlift height    {:.4} m\nslip           {:.4} m\npeak force     {:.2} N\nsteps          {}\nquality        epsilon {:.4} · volume {:.6} ({} contacts at the squeeze)\n",
         hand.id,
         episode.force_newtons,
         episode.outcome,
@@ -87,7 +92,10 @@ pub fn simulate(
         episode.lift_height_m,
         episode.slip_m,
         episode.peak_force_n,
-        episode.steps
+        episode.steps,
+        quality.epsilon,
+        quality.volume,
+        episode.squeeze_contacts.len()
     );
     print(out.as_bytes());
     if let Some(path) = render {
@@ -131,6 +139,9 @@ pub fn dataset(
     );
     text += &afford::dataset::outcome_summary(&table);
     text += &worlds::difficulty_text(&Difficulty::of(&table.objects, &table.outcomes, None));
+    let quality = afford::quality_report::QualityReport::of(&dataset, &session.catalogue);
+    text += "\n";
+    text += &quality.to_text(&dataset, &session.catalogue);
     print(text.as_bytes());
     let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(path) = out {

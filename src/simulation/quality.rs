@@ -94,9 +94,7 @@ pub fn wrenches(contacts: &[Contact], length: f64) -> Result<Vec<[f64; 6]>, Qual
             let angle = std::f64::consts::TAU * k as f64 / FRICTION_CONE_EDGES as f64;
             let force = n + (t1 * angle.cos() + t2 * angle.sin()) * contact.friction;
             let torque = r.cross(&force) / length;
-            out.push([
-                force.x, force.y, force.z, torque.x, torque.y, torque.z,
-            ]);
+            out.push([force.x, force.y, force.z, torque.x, torque.y, torque.z]);
         }
     }
     Ok(out)
@@ -116,9 +114,12 @@ pub fn wrench_space_quality(points: &[[f64; 6]]) -> Result<GraspQuality, Quality
         points: points.len(),
         message: e.to_string(),
     };
-    // "FA" has Qhull total the hull's volume (qh_getarea) when it prepares its output.
+    // "QJ" joggles the input by a few ulps so every facet is a simplex: the contacts of a pad
+    // on a cylinder lie almost on a line, and unjoggled Qhull stops on such nearly flat sets
+    // (a topology error, QH6271). "FA" has Qhull total the hull's volume (qh_getarea) when it
+    // prepares its output.
     let builder = qhull::Qh::builder()
-        .qhull_args(["FA"])
+        .qhull_args(["QJ", "FA"])
         .map_err(|e| hull_error(&e))?;
     let qh = builder
         .build_from_iter(points.iter().map(|w| w.iter().copied()))
@@ -396,7 +397,10 @@ mod tests {
         assert_eq!(roc_auc(&[0.1, 0.9], &[true, false]), Some(0.0));
         assert_eq!(roc_auc(&[0.0, 0.0, 0.0], &[true, false, false]), Some(0.5));
         // Positives 0.8, 0.4; negatives 0.6, 0.4, 0.2: pairs won 1 + 1 + 1 + 0 + 0.5 + 1 = 4.5 of 6.
-        let auc = roc_auc(&[0.8, 0.4, 0.6, 0.4, 0.2], &[true, true, false, false, false]);
+        let auc = roc_auc(
+            &[0.8, 0.4, 0.6, 0.4, 0.2],
+            &[true, true, false, false, false],
+        );
         assert_eq!(auc, Some(0.75));
         assert_eq!(roc_auc(&[1.0], &[true]), None);
         assert_eq!(roc_auc(&[1.0, 2.0], &[true]), None);
