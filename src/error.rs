@@ -31,6 +31,9 @@ pub enum Error {
     /// Invalid input of another kind, described.
     #[error("{0}")]
     Invalid(String),
+    /// A check the user gates on failed (`afford verify --fail-on`): exit 1, not bad input.
+    #[error("{0}")]
+    Refuted(String),
     /// A file could not be written.
     #[error("{path}: cannot write: {error}")]
     Write {
@@ -52,6 +55,7 @@ impl Error {
             | Error::UnknownName(_)
             | Error::Invalid(_) => true,
             Error::Write { .. } => true,
+            Error::Refuted(_) => false,
             Error::Store(error) => matches!(
                 error,
                 StoreError::Syntax { .. }

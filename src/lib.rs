@@ -21,5 +21,6 @@ pub mod session;
 pub mod shape_rule;
 pub mod simulation;
 pub mod store;
+pub mod verify;
 
 pub use error::Error;

@@ -28,3 +28,5 @@ mod hands;
 mod physics;
 // Grasp quality from contacts: epsilon and volume in `dataset` and `simulate`.
 mod quality;
+// `afford verify`: claims re-tested in physics.
+mod verify;

@@ -76,6 +76,8 @@ pub enum Command {
         #[command(flatten)]
         inputs: Inputs,
     },
+    /// Re-test each claim of a knowledge base in physics: a report row per claim and object.
+    Verify(super::trust::VerifyArgs),
     /// Every catalogue object × 16 grasps, simulated in parallel.
     Dataset {
         /// Write the training set as CSV.

@@ -4,6 +4,7 @@ pub mod args;
 mod commands;
 mod explain;
 mod outputs;
+mod trust;
 mod visit;
 mod worlds;
 
@@ -22,6 +23,7 @@ use std::path::Path;
 pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Check { paths } => run_check(&paths),
+        Command::Verify(args) => trust::verify(&args),
         Command::Query {
             file,
             expression,

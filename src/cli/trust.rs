@@ -1,0 +1,153 @@
+//! `afford verify`: the claims of a knowledge base re-tested in physics (the library's
+//! `verify`), printed or written as TSV or JSON, with ROBOT-style `--fail-on` exit statuses.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use afford::Error;
+use afford::catalogues::CatalogueChoice;
+use afford::session::{Session, SessionOptions};
+use afford::simulation::EpisodeConfig;
+use afford::verify::{self, Level, VerifyOptions};
+use clap::{Args, ValueEnum};
+
+use super::args::{HandArgs, Inputs, ObjectsArgs};
+use super::outputs::write_outputs;
+
+/// `afford verify`'s options.
+#[derive(Debug, Clone, Args)]
+pub struct VerifyArgs {
+    /// The knowledge base whose claims are re-tested (as `experiment --save-kb` writes it).
+    #[arg(value_name = "KB")]
+    pub kb: PathBuf,
+    /// Noisy episodes per claim and catalogue object (at --noise 0 the world is deterministic
+    /// and one episode is run).
+    #[arg(long, value_name = "K", default_value_t = 8)]
+    pub episodes: usize,
+    /// Noise level 0-3 of the re-test (0: the nominal world).
+    #[arg(long, value_name = "L", default_value = "0")]
+    pub noise: String,
+    /// Seed of the noisy episodes.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Write the report to this file, TSV or JSON by its extension (repeatable).
+    #[arg(long = "output", short = 'o', value_name = "FILE.tsv|FILE.json")]
+    pub output: Vec<PathBuf>,
+    /// The report's form on standard output (when no --output is given).
+    #[arg(long, value_enum, default_value_t = ReportFormat::Tsv)]
+    pub format: ReportFormat,
+    /// Exit 1 when a row is at this level or worse: error (a refuted claim), warn (also weak or
+    /// untested claims) or none.
+    #[arg(long = "fail-on", value_enum, default_value_t = FailOn::Error)]
+    pub fail_on: FailOn,
+    #[command(flatten)]
+    pub objects: ObjectsArgs,
+    #[command(flatten)]
+    pub hand: HandArgs,
+    #[command(flatten)]
+    pub inputs: Inputs,
+}
+
+/// A report's form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    /// Tab-separated values, a header and a row per claim and object.
+    Tsv,
+    /// One JSON object.
+    Json,
+}
+
+/// The level that fails the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FailOn {
+    /// A refuted claim.
+    Error,
+    /// A refuted, weak or untested claim.
+    Warn,
+    /// Never.
+    None,
+}
+
+/// Run `afford verify`.
+pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
+    let started = Instant::now();
+    let noise = afford::experiment::world::parse_noise_level(&args.noise)?;
+    let formats = args
+        .output
+        .iter()
+        .map(|path| format_of(path).map(|f| (path.as_path(), f)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let session = Session::open(&SessionOptions {
+        visit: args
+            .objects
+            .objects
+            .iter()
+            .map(|t| CatalogueChoice::parse(t))
+            .collect(),
+        ..super::options(&args.inputs, std::slice::from_ref(&args.kb))
+    })?;
+    let hand = session.hands.select(args.hand.hand.as_deref())?;
+    let base = EpisodeConfig {
+        gripper: hand.gripper.clone(),
+        ..EpisodeConfig::default()
+    };
+    let claims = verify::claims(&session.store, &session.queries)?;
+    let report = verify::verify(
+        claims,
+        &session.catalogue,
+        &base,
+        VerifyOptions {
+            noise,
+            episodes: args.episodes,
+            seed: args.seed,
+        },
+    )?;
+    let render = |format: ReportFormat| match format {
+        ReportFormat::Tsv => report.to_tsv(),
+        ReportFormat::Json => report.to_json(),
+    };
+    if formats.is_empty() {
+        super::print(render(args.format).as_bytes());
+    } else {
+        let files: Vec<(&Path, Vec<u8>)> = formats
+            .iter()
+            .map(|(path, format)| (*path, render(*format).into_bytes()))
+            .collect();
+        write_outputs(&files)?;
+    }
+    let (errors, warnings, infos) = report.counts();
+    eprintln!(
+        "afford: verified {} claims of {} on {} objects with hand {}: ERROR {errors}, WARN {warnings}, INFO {infos} (noise {noise}, {} episodes each, seed {}; {:.1} s)",
+        report.claims.len(),
+        args.kb.display(),
+        session.catalogue.objects.len(),
+        hand.id,
+        if noise == 0 { 1 } else { args.episodes },
+        args.seed,
+        started.elapsed().as_secs_f64()
+    );
+    let threshold = match args.fail_on {
+        FailOn::Error => Some(Level::Error),
+        FailOn::Warn => Some(Level::Warn),
+        FailOn::None => None,
+    };
+    match (threshold, report.worst()) {
+        (Some(threshold), Some(worst)) if worst >= threshold => Err(Error::Refuted(format!(
+            "verify: rows at {} or worse (--fail-on {})",
+            threshold.name(),
+            threshold.name().to_lowercase()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+fn format_of(path: &Path) -> Result<ReportFormat, Error> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("tsv") => Ok(ReportFormat::Tsv),
+        Some("json") => Ok(ReportFormat::Json),
+        _ => Err(Error::Invalid(format!(
+            "{}: unknown report format: expected .tsv or .json",
+            path.display()
+        ))),
+    }
+}
