@@ -7,6 +7,7 @@ pub mod catalogues;
 pub mod dataset;
 pub mod domain;
 pub mod error;
+pub mod evidence;
 pub mod experiment;
 pub mod figures;
 pub mod hands;

@@ -320,6 +320,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
         ));
     }
     let level = world::parse_noise_level(&args.noise.noise)?;
+    let started = afford::evidence::start_time()?;
     let session = Session::open(&SessionOptions {
         visit: args.visit.clone(),
         ..options(inputs, &[])
@@ -468,6 +469,15 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), Error> {
             &mut rng,
         )?;
         if let Some(path) = &args.save_kb {
+            let run = super::trust::RunRecord {
+                seed: args.seed,
+                hand: &hand.id,
+                outcomes: args.outcomes.as_deref(),
+                noise: level,
+                episodes: args.noise.episodes,
+                started,
+            };
+            super::trust::record_evidence(&runner.store, &session.queries, &run)?;
             outputs.push((path, knowledge_bytes(&runner.store, path)?));
         }
         if let Some(path) = &args.save_inferred {

@@ -151,3 +151,43 @@ fn format_of(path: &Path) -> Result<ReportFormat, Error> {
         ))),
     }
 }
+
+/// What a saved knowledge base's run is recorded as: its world and parameters.
+pub struct RunRecord<'a> {
+    pub seed: u64,
+    pub hand: &'a str,
+    pub outcomes: Option<&'a Path>,
+    pub noise: u8,
+    pub episodes: usize,
+    pub started: oxsdatatypes::DateTime,
+}
+
+/// Add the evidence of the knowledge in `store` (PROV-O, `queries/evidence/evidence.rq`) to its
+/// learned graph before it is saved.
+pub fn record_evidence(
+    store: &afford::store::KnowledgeStore,
+    queries: &afford::store::queries::QuerySource,
+    run: &RunRecord,
+) -> Result<(), Error> {
+    let world = match run.outcomes {
+        Some(path) => format!(
+            "outcome table {}",
+            path.file_name().unwrap_or(path.as_os_str()).to_string_lossy()
+        ),
+        None if run.noise > 0 => format!(
+            "simulated, a bank of {} noisy episodes per object and grasp",
+            run.episodes
+        ),
+        None => "simulated".to_owned(),
+    };
+    let activity = afford::evidence::Activity {
+        version: env!("CARGO_PKG_VERSION").to_owned(),
+        seed: run.seed,
+        hand: run.hand.to_owned(),
+        world,
+        noise: run.noise,
+        started: run.started,
+    };
+    afford::evidence::record(store, queries, &activity)?;
+    Ok(())
+}

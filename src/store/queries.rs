@@ -28,6 +28,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "examples/success_rate_by_region.rq",
     "examples/successful_grasps_by_object_type.rq",
     "evidence/claims.rq",
+    "evidence/evidence.rq",
     "policy/ontology_evidence.rq",
     "policy/diagnosis.rq",
     "voting/votes.rq",
