@@ -64,7 +64,10 @@ pub fn evidence_triples(
     let query = queries.query(EVIDENCE_QUERY)?;
     let bindings: [(&str, Term); 7] = [
         ("run", NamedNode::new_unchecked(RUN_IRI).into()),
-        ("version", Literal::new_simple_literal(&activity.version).into()),
+        (
+            "version",
+            Literal::new_simple_literal(&activity.version).into(),
+        ),
         ("seed", Literal::from(activity.seed as i64).into()),
         ("hand", Literal::new_simple_literal(&activity.hand).into()),
         ("world", Literal::new_simple_literal(&activity.world).into()),
@@ -131,7 +134,10 @@ mod tests {
         let value = |subject: &str, property: &str| {
             triples
                 .iter()
-                .find(|t| t.subject.to_string() == format!("<{subject}>") && t.predicate.as_str() == property)
+                .find(|t| {
+                    t.subject.to_string() == format!("<{subject}>")
+                        && t.predicate.as_str() == property
+                })
                 .map(|t| t.object.to_string())
         };
         let ev = "https://w3id.org/afford/evidence#";
@@ -161,6 +167,9 @@ mod tests {
     #[test]
     fn the_start_time_is_whole_seconds() {
         let started = start_time().unwrap().to_string();
-        assert!(started.ends_with('Z') && !started.contains('.'), "{started}");
+        assert!(
+            started.ends_with('Z') && !started.contains('.'),
+            "{started}"
+        );
     }
 }

@@ -30,3 +30,5 @@ mod physics;
 mod quality;
 // `afford verify`: claims re-tested in physics.
 mod verify;
+// Evidence as triples in saved knowledge, and its example query.
+mod evidence;

@@ -172,7 +172,9 @@ pub fn record_evidence(
     let world = match run.outcomes {
         Some(path) => format!(
             "outcome table {}",
-            path.file_name().unwrap_or(path.as_os_str()).to_string_lossy()
+            path.file_name()
+                .unwrap_or(path.as_os_str())
+                .to_string_lossy()
         ),
         None if run.noise > 0 => format!(
             "simulated, a bank of {} noisy episodes per object and grasp",
