@@ -163,21 +163,53 @@ impl QualityReport {
 
 /// Why `instance`'s epsilon and outcome disagree, if they do.
 fn disagreement(instance: &Instance, catalogue: &Catalogue) -> Option<Disagreement> {
-    let closure = instance.quality.epsilon > 0.0;
-    let outcome = instance.episode.outcome;
-    match (closure, outcome) {
+    let object = &catalogue.objects[instance.object];
+    let (mass, friction) = (object.mass.unwrap_or(0.0), object.friction.unwrap_or(0.0));
+    classify(
+        instance.quality.epsilon,
+        instance.episode.outcome,
+        2.0 * friction * instance.episode.force_newtons,
+        mass * GRAVITY,
+    )
+}
+
+/// The disagreement of an episode with this epsilon and outcome, whose two pads carry
+/// `carried_n` by friction against a weight of `weight_n`.
+fn classify(epsilon: f64, outcome: Outcome, carried_n: f64, weight_n: f64) -> Option<Disagreement> {
+    match (epsilon > 0.0, outcome) {
         (false, Outcome::Success) => Some(Disagreement::HeldWithoutClosure),
         (true, Outcome::Success) | (false, _) => None,
         (true, Outcome::LiftError) => Some(Disagreement::LostInLift),
-        (true, _) => {
-            let object = &catalogue.objects[instance.object];
-            let (mass, friction) = (object.mass.unwrap_or(0.0), object.friction.unwrap_or(0.0));
-            let carried = 2.0 * friction * instance.episode.force_newtons;
-            Some(if carried < mass * GRAVITY {
-                Disagreement::TooLittleForce
-            } else {
-                Disagreement::TableBore
-            })
-        }
+        (true, _) if carried_n < weight_n => Some(Disagreement::TooLittleForce),
+        (true, _) => Some(Disagreement::TableBore),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_closure_and_the_outcome_disagree_for_a_reason() {
+        // Agreement: closure and success, no closure and failure.
+        assert_eq!(classify(0.1, Outcome::Success, 20.0, 10.0), None);
+        assert_eq!(classify(0.0, Outcome::PositionError, 0.0, 10.0), None);
+        // The Barrett's 0.2 N "none" on a 1.34 kg bottle at µ 0.5.
+        assert_eq!(
+            classify(0.03, Outcome::GraspError, 0.2, 13.1),
+            Some(Disagreement::TooLittleForce)
+        );
+        assert_eq!(
+            classify(0.03, Outcome::GraspError, 20.0, 13.1),
+            Some(Disagreement::TableBore)
+        );
+        assert_eq!(
+            classify(0.1, Outcome::LiftError, 12.0, 10.0),
+            Some(Disagreement::LostInLift)
+        );
+        assert_eq!(
+            classify(0.0, Outcome::Success, 12.0, 10.0),
+            Some(Disagreement::HeldWithoutClosure)
+        );
     }
 }

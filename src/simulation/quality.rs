@@ -116,7 +116,8 @@ pub fn wrench_space_quality(points: &[[f64; 6]]) -> Result<GraspQuality, Quality
     };
     // "QJ" joggles the input by a few ulps so every facet is a simplex: the contacts of a pad
     // on a cylinder lie almost on a line, and unjoggled Qhull stops on such nearly flat sets
-    // (a topology error, QH6271). "FA" has Qhull total the hull's volume (qh_getarea) when it
+    // (a topology error, QH6271); the joggle draws from reentrant Qhull's own generator at its
+    // fixed default seed, so results repeat. "FA" has Qhull total the hull's volume (qh_getarea) when it
     // prepares its output.
     let builder = qhull::Qh::builder()
         .qhull_args(["QJ", "FA"])
@@ -300,8 +301,9 @@ mod tests {
             }
         }
         let q = wrench_space_quality(&points).unwrap();
-        assert!((q.epsilon - 1.0 / 6f64.sqrt()).abs() < 1e-9, "{q:?}");
-        assert!((q.volume - 64.0 / 720.0).abs() < 1e-9, "{q:?}");
+        // Within Qhull's joggle (QJ moves each point by a few parts in 10⁹).
+        assert!((q.epsilon - 1.0 / 6f64.sqrt()).abs() < 1e-6, "{q:?}");
+        assert!((q.volume - 64.0 / 720.0).abs() < 1e-6, "{q:?}");
     }
 
     #[test]
@@ -318,7 +320,7 @@ mod tests {
         }
         let q = wrench_space_quality(&points).unwrap();
         assert_eq!(q.epsilon, 0.0);
-        assert!((q.volume - 1.0).abs() < 1e-9, "{q:?}");
+        assert!((q.volume - 1.0).abs() < 1e-6, "{q:?}");
     }
 
     #[test]
