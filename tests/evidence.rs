@@ -77,3 +77,23 @@ fn a_saved_knowledge_base_carries_its_evidence_and_run() {
         }
     }
 }
+
+#[test]
+fn a_shape_level_generalisation_one_size_refutes_is_listed() {
+    let dir = tempfile::tempdir().unwrap();
+    let kb = dir.path().join("dataset.ttl");
+    let run = afford(&["dataset", "--ttl", kb.to_str().unwrap()]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let run = afford(&[
+        "query",
+        "queries/examples/generalisations_contradicted.rq",
+        "--data",
+        kb.to_str().unwrap(),
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    // The large salt box slips at the small force from above; the medium one is lifted so.
+    let row = "https://w3id.org/afford/learned#BoxLarge,above,small,same shape,https://w3id.org/afford/learned#BoxMedium,1";
+    assert!(run.stdout.lines().any(|l| l == row), "{}", run.stdout);
+}

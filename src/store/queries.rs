@@ -28,6 +28,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "examples/success_rate_by_region.rq",
     "examples/successful_grasps_by_object_type.rq",
     "examples/claims_with_evidence.rq",
+    "examples/generalisations_contradicted.rq",
     "evidence/claims.rq",
     "evidence/evidence.rq",
     "policy/ontology_evidence.rq",
