@@ -60,6 +60,9 @@ pub enum Error {
     /// Outputs asked for that cannot be written as asked.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A check the user gates on failed (`afford verify --fail-on`): exit 1, not bad input.
+    #[error("{0}")]
+    Refuted(String),
     /// A file could not be written.
     #[error("{path}: cannot write: {error}")]
     Write {
@@ -86,6 +89,7 @@ impl Error {
             Error::Engine(_) => false,
             Error::Write { .. } | Error::Output(_) => true,
             Error::Policy(_) => false,
+            Error::Refuted(_) => false,
             Error::Store(error) => matches!(
                 error,
                 StoreError::Syntax { .. }
@@ -123,6 +127,12 @@ pub enum OutputError {
         /// The format asked for.
         format: &'static str,
     },
+    /// A report asked for in a format not known by its extension.
+    #[error("{path}: unknown report format: expected .tsv or .json")]
+    ReportFormat {
+        /// The file asked for.
+        path: String,
+    },
     /// Triples that OWL functional syntax cannot hold.
     #[error("{path}: {message}")]
     FunctionalSyntax {
@@ -141,6 +151,8 @@ pub enum Setting {
     NoiseLevel,
     /// Noisy episodes simulated per object and grasp.
     Episodes,
+    /// The start time of a run, from the environment (reproducible builds' convention).
+    SourceDateEpoch,
 }
 
 impl Setting {
@@ -149,6 +161,7 @@ impl Setting {
         match self {
             Setting::NoiseLevel => "noise level",
             Setting::Episodes => "episodes per grasp",
+            Setting::SourceDateEpoch => "SOURCE_DATE_EPOCH",
         }
     }
 }
@@ -182,6 +195,16 @@ pub enum EngineError {
     NoTable {
         /// The curve's label.
         curve: String,
+    },
+    /// A grasp's quality could not be computed from its contacts.
+    #[error("object <{iri}>, grasp {grasp}: grasp quality: {message}")]
+    Quality {
+        /// The object.
+        iri: String,
+        /// The grasp.
+        grasp: String,
+        /// The hull's error.
+        message: String,
     },
     /// A chart could not be drawn.
     #[error("{figure}: cannot draw the chart: {message}")]

@@ -30,3 +30,9 @@ mod physics;
 mod new_user;
 // Completions, man page, --version, --format, -o, OFN export, error prefix (issue 14).
 mod conventions;
+// Grasp quality from contacts: epsilon and volume in `dataset` and `simulate`.
+mod quality;
+// `afford verify`: claims re-tested in physics.
+mod verify;
+// Evidence as triples in saved knowledge, and its example query.
+mod evidence;

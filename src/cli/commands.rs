@@ -110,6 +110,9 @@ pub fn dataset(
         );
         text += &afford::dataset::outcome_summary(&table);
         text += &worlds::difficulty_text(&difficulty);
+        let quality = afford::quality_report::QualityReport::of(&dataset, &session.catalogue);
+        text += "\n";
+        text += &quality.to_text(&dataset, &session.catalogue);
         text
     } else {
         worlds::difficulty_records(&difficulty).render(args.format)
@@ -266,6 +269,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
     check_outputs(&paths)?;
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    let started = afford::evidence::start_time()?;
     let session = Session::open(&SessionOptions {
         visit: args.visit.clone(),
         ..options(inputs, &[])
@@ -394,6 +398,15 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 (args.seed, 0),
             )?;
             if let Some(path) = kb_files.get(index) {
+                let run = super::trust::RunRecord {
+                    seed: args.seed,
+                    hand: &hand.id,
+                    outcomes: args.outcomes.as_deref(),
+                    noise: level,
+                    episodes: args.noise.episodes,
+                    started,
+                };
+                super::trust::record_evidence(&runner.store, &session.queries, &run)?;
                 outputs.push((
                     path,
                     knowledge_bytes(&runner.store, path, &session.documents)?,

@@ -68,6 +68,7 @@ fn flag(setting: Setting) -> &'static str {
     match setting {
         Setting::NoiseLevel => "--noise",
         Setting::Episodes => "--episodes",
+        Setting::SourceDateEpoch => "SOURCE_DATE_EPOCH",
     }
 }
 

@@ -49,10 +49,20 @@ pub fn simulate(
                 message: e.to_string(),
             }
         })?;
+    let quality = simulation::quality::grasp_quality(
+        &episode.squeeze_contacts,
+        simulation::quality::characteristic_length(&model),
+    )
+    .map_err(|e| afford::error::EngineError::Quality {
+        iri: entry.iri.as_str().to_owned(),
+        grasp: Grasp::new(region, force).to_string(),
+        message: e.to_string(),
+    })
+    .map_err(Error::from)?;
     let stdout_taken = render.is_some_and(is_stdout);
     let text = match format {
         ReportFormat::Table => format!(
-            "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {} N per finger\noutcome        {}\ncause          {}\nlift height    {} m\nslip           {} m\npeak force     {} N\nsteps          {}\n",
+            "object         {object}\nhand           {}\ngrasp          {region} / {force}\nforce          {} N per finger\noutcome        {}\ncause          {}\nlift height    {} m\nslip           {} m\npeak force     {} N\nsteps          {}\nquality        epsilon {} · volume {} ({} contacts at the squeeze)\n",
             hand.id,
             fixed(episode.force_newtons, 2),
             episode.outcome,
@@ -60,7 +70,10 @@ pub fn simulate(
             fixed(episode.lift_height_m, 4),
             fixed(episode.slip_m, 4),
             fixed(episode.peak_force_n, 2),
-            episode.steps
+            episode.steps,
+            fixed(quality.epsilon, 4),
+            fixed(quality.volume, 6),
+            episode.squeeze_contacts.len()
         ),
         _ => {
             let mut records = Records::new([
@@ -75,6 +88,8 @@ pub fn simulate(
                 "slip_m",
                 "peak_force_n",
                 "steps",
+                "epsilon",
+                "volume",
             ]);
             records.push(vec![
                 Cell::text(object),
@@ -88,6 +103,8 @@ pub fn simulate(
                 Cell::number(episode.slip_m, 6),
                 Cell::number(episode.peak_force_n, 4),
                 Cell::count(u64::from(episode.steps)),
+                Cell::number(quality.epsilon, 6),
+                Cell::number(quality.volume, 8),
             ]);
             match format {
                 ReportFormat::Json => {

@@ -8,6 +8,7 @@ mod inspect;
 mod objects;
 mod outputs;
 mod records;
+mod trust;
 mod visit;
 mod worlds;
 
@@ -27,6 +28,7 @@ use std::path::Path;
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Check { paths } => run_check(&paths),
+        Command::Verify(args) => trust::verify(&args).map_err(CliError::from),
         Command::Query {
             file,
             expression,

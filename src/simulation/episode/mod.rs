@@ -14,6 +14,7 @@ mod setup;
 
 use super::gripper::Gripper;
 use super::model::ObjectModel;
+use super::quality::Contact;
 use super::world::{Solver, World};
 use super::{Episode, EpisodeConfig, Frame, Phase};
 use crate::domain::{Outcome, Region};
@@ -68,6 +69,8 @@ struct Runner<'a> {
     lift_height_m: f64,
     slip_m: f64,
     penetration_m: f64,
+    /// The pads' contacts on the object at the end of the squeeze.
+    squeeze_contacts: Vec<Contact>,
     /// Deeper than this into a part, a contact has broken down (m): the fixed bound, or half
     /// the part's thinnest extent, past which a pad is going through it.
     penetration_bounds: Vec<f64>,
@@ -111,6 +114,7 @@ impl<'a> Runner<'a> {
             lift_height_m: 0.0,
             slip_m: 0.0,
             penetration_m: 0.0,
+            squeeze_contacts: Vec::new(),
             penetration_bounds: object
                 .parts()
                 .iter()
@@ -139,6 +143,7 @@ impl<'a> Runner<'a> {
             penetration_m: self.penetration_m,
             steps: self.steps,
             frames: self.frames,
+            squeeze_contacts: self.squeeze_contacts,
         }
     }
 

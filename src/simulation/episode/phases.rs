@@ -96,6 +96,7 @@ impl Runner<'_> {
             forces = self.step()?;
         }
         self.record();
+        self.squeeze_contacts = self.world.pad_contacts();
         self.grip_force_n = (forces[0] + forces[1]) / 2.0;
         classify::squeezed(forces, self.force_n)?;
         self.check_not_pushed(start, "squeezing")
