@@ -18,8 +18,9 @@ pub struct Instance {
     pub grasp: Grasp,
     /// What happened.
     pub episode: Episode,
-    /// Epsilon and volume of the wrench space of the squeeze's contacts (measured only).
-    pub quality: GraspQuality,
+    /// Epsilon and volume of the wrench space of the squeeze's contacts, when measured
+    /// ([`Dataset::measure_quality`]); it never feeds back into outcomes.
+    pub quality: Option<GraspQuality>,
 }
 
 /// The simulated training set.
@@ -40,29 +41,45 @@ impl Dataset {
         let instances = simulation::simulate_all(&models, config)
             .into_iter()
             .map(|(object, grasp, episode)| {
-                let iri = catalogue.objects[object].iri.as_str();
                 let episode = episode.map_err(|e| CatalogueError {
-                    iri: iri.to_owned(),
-                    message: e.to_string(),
-                })?;
-                let quality = quality::grasp_quality(
-                    &episode.squeeze_contacts,
-                    quality::characteristic_length(&models[object]),
-                )
-                .map_err(|e| crate::error::EngineError::Quality {
-                    iri: iri.to_owned(),
-                    grasp: grasp.to_string(),
+                    iri: catalogue.objects[object].iri.as_str().to_owned(),
                     message: e.to_string(),
                 })?;
                 Ok(Instance {
                     object,
                     grasp,
                     episode,
-                    quality,
+                    quality: None,
                 })
             })
             .collect::<Result<Vec<_>, Error>>()?;
         Ok(Dataset { instances })
+    }
+
+    /// Measure every instance's grasp quality from its squeeze's contacts (in parallel): what
+    /// `afford dataset` reports; experiments need the outcomes only, and skip its cost.
+    pub fn measure_quality(&mut self, catalogue: &Catalogue) -> Result<(), Error> {
+        use rayon::prelude::*;
+        let models = catalogue
+            .objects
+            .iter()
+            .map(|o| o.model())
+            .collect::<Result<Vec<_>, _>>()?;
+        self.instances
+            .par_iter_mut()
+            .try_for_each(|instance| -> Result<(), Error> {
+                let measured = quality::grasp_quality(
+                    &instance.episode.squeeze_contacts,
+                    quality::characteristic_length(&models[instance.object]),
+                )
+                .map_err(|e| EngineError::Quality {
+                    iri: catalogue.objects[instance.object].iri.as_str().to_owned(),
+                    grasp: instance.grasp.to_string(),
+                    message: e.to_string(),
+                })?;
+                instance.quality = Some(measured);
+                Ok(())
+            })
     }
 
     /// The outcome table experiments read.
@@ -128,8 +145,12 @@ impl Dataset {
                     format!("{:.4}", episode.lift_height_m),
                     format!("{:.4}", episode.slip_m),
                     format!("{:.3}", episode.peak_force_n),
-                    format!("{:.6}", instance.quality.epsilon),
-                    format!("{:.6}", instance.quality.volume),
+                    instance
+                        .quality
+                        .map_or(String::new(), |q| format!("{:.6}", q.epsilon)),
+                    instance
+                        .quality
+                        .map_or(String::new(), |q| format!("{:.6}", q.volume)),
                     episode.steps.to_string(),
                     episode.cause.clone(),
                 ])

@@ -76,7 +76,10 @@ impl QualityReport {
     /// The report of `dataset`, simulated from `catalogue`.
     pub fn of(dataset: &Dataset, catalogue: &Catalogue) -> QualityReport {
         let instances = &dataset.instances;
-        let scores: Vec<f64> = instances.iter().map(|i| i.quality.epsilon).collect();
+        let scores: Vec<f64> = instances
+            .iter()
+            .map(|i| i.quality.map_or(f64::NAN, |q| q.epsilon))
+            .collect();
         let labels: Vec<bool> = instances
             .iter()
             .map(|i| i.episode.outcome.is_success())
@@ -137,7 +140,7 @@ impl QualityReport {
                 .take(4)
                 .map(|&i| {
                     let instance = &dataset.instances[i];
-                    let epsilon = instance.quality.epsilon;
+                    let epsilon = instance.quality.map_or(f64::NAN, |q| q.epsilon);
                     let epsilon = if epsilon >= 1e-3 {
                         format!("{epsilon:.4}")
                     } else {
@@ -166,7 +169,7 @@ fn disagreement(instance: &Instance, catalogue: &Catalogue) -> Option<Disagreeme
     let object = &catalogue.objects[instance.object];
     let (mass, friction) = (object.mass.unwrap_or(0.0), object.friction.unwrap_or(0.0));
     classify(
-        instance.quality.epsilon,
+        instance.quality.map_or(f64::NAN, |q| q.epsilon),
         instance.episode.outcome,
         2.0 * friction * instance.episode.force_newtons,
         mass * GRAVITY,

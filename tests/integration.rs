@@ -30,6 +30,8 @@ mod physics;
 mod new_user;
 // Completions, man page, --version, --format, -o, OFN export, error prefix (issue 14).
 mod conventions;
+// The committed figures re-derived, and report.md's statements asserted.
+mod figures;
 // Grasp quality from contacts: epsilon and volume in `dataset` and `simulate`.
 mod quality;
 // `afford verify`: claims re-tested in physics.

@@ -220,6 +220,16 @@ pub enum Command {
         /// Also run the paper's approaches and the hybrid on this outcome table.
         #[arg(long, value_name = "FILE.csv")]
         outcomes: Option<PathBuf>,
+        /// Instead of writing figures, check those committed in DIR: each curve is the one its
+        /// trials file gives, and its first trials (--rerun) run again give the same attempts.
+        #[arg(long, value_name = "DIR")]
+        check: Option<PathBuf>,
+        /// With --check: the trials of each curve run again (the full count re-derives all).
+        #[arg(long, value_name = "N", default_value_t = 20)]
+        rerun: usize,
+        /// With --check: run again the curves of noisy worlds too (their worlds are simulated).
+        #[arg(long)]
+        all_worlds: bool,
         #[command(flatten)]
         objects: ObjectsArgs,
         #[command(flatten)]

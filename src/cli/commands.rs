@@ -60,6 +60,35 @@ fn progress_bar(length: usize, what: &str) -> ProgressBar {
     bar
 }
 
+/// Print each curve's check; fail (exit 1) when one differs or none was checked.
+fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> {
+    use afford::figures::Verdict;
+    let mut out = String::new();
+    let (mut same, mut differ) = (0, 0);
+    for check in checks {
+        out += &match &check.verdict {
+            Verdict::Same { trials, rerun } => {
+                same += 1;
+                format!(
+                    "same     {}: its {trials} trials give it; {rerun} run again\n",
+                    check.stem
+                )
+            }
+            Verdict::Differs(how) => {
+                differ += 1;
+                format!("DIFFERS  {}: {how}\n", check.stem)
+            }
+            Verdict::NotCommitted => format!("absent   {}\n", check.stem),
+        };
+    }
+    out += &format!("{same} curves re-derived, {differ} differ\n");
+    print(out.as_bytes());
+    if differ > 0 || same == 0 {
+        return Err(CliError::FiguresDiffer { differ, same });
+    }
+    Ok(())
+}
+
 /// What `dataset` writes and prints.
 pub struct DatasetArgs<'a> {
     pub out: Option<&'a Path>,
@@ -99,7 +128,8 @@ pub fn dataset(
     let hand = session.hands.select(world.hand.hand.as_deref())?;
     let config = episode_config(world, &hand);
     let bar = progress_bar(1, "simulating");
-    let dataset = Dataset::simulate(&session.catalogue, &config)?;
+    let mut dataset = Dataset::simulate(&session.catalogue, &config)?;
+    dataset.measure_quality(&session.catalogue)?;
     bar.finish_and_clear();
     let table = dataset.outcome_table(&session.catalogue);
     let difficulty = Difficulty::of(&table.objects, &table.outcomes, None);
@@ -191,6 +221,7 @@ pub fn figures(
     protocol: &super::args::ProtocolArgs,
     episodes: usize,
     outcomes: Option<&Path>,
+    check: Option<(&Path, usize, bool)>,
     objects: &ObjectsArgs,
     hand: Option<&str>,
     inputs: &Inputs,
@@ -215,11 +246,6 @@ pub fn figures(
     let hand = session.hands.select(hand)?;
     let nominal = worlds::visits(&session, None, &hand_config(&hand), 0, episodes, seed)?;
     given.insert(WorldKey::NOMINAL, nominal);
-    let trials_dir = out_dir.join("trials");
-    std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
-        path: trials_dir.display().to_string(),
-        error,
-    })?;
     let hand_ids: Vec<String> = session.hands.entries.iter().map(|h| h.id.clone()).collect();
     // The transfer figure when the YCB catalogue is loaded beside the lab's.
     let transfer = session
@@ -228,14 +254,32 @@ pub fn figures(
         .contains(&"ycb")
         .then_some(("lab", "ycb"));
     let plan = afford::figures::plan(trials, outcomes.is_some(), &hand_ids, transfer);
-    let total = afford::figures::total_trials(&plan);
-    let bar = progress_bar(total, "figures");
     let settings = afford::figures::Settings {
         seed,
         cap,
         episodes,
         hand,
     };
+    if let Some((dir, rerun, nominal_only)) = check {
+        let checks = afford::figures::check(
+            &session,
+            given,
+            &plan,
+            &settings,
+            dir,
+            rerun,
+            nominal_only,
+            &|_| {},
+        )?;
+        return report_check(&checks);
+    }
+    let trials_dir = out_dir.join("trials");
+    std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
+        path: trials_dir.display().to_string(),
+        error,
+    })?;
+    let total = afford::figures::total_trials(&plan);
+    let bar = progress_bar(total, "figures");
     let report = afford::figures::run(&session, given, &plan, &settings, out_dir, &|n| {
         bar.inc(n as u64)
     })?;

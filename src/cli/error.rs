@@ -45,6 +45,13 @@ pub enum CliError {
         /// How many.
         problems: usize,
     },
+    /// `figures --check`: committed curves that their trials or a re-run do not give.
+    FiguresDiffer {
+        /// Curves that differ.
+        differ: usize,
+        /// Curves re-derived.
+        same: usize,
+    },
     /// The worker threads could not be started: the engine's failure, not the input's.
     Threads {
         /// The thread pool's error.
@@ -57,7 +64,7 @@ impl CliError {
     pub fn is_bad_input(&self) -> bool {
         match self {
             CliError::Library(error) => error.is_bad_input(),
-            CliError::Threads { .. } => false,
+            CliError::Threads { .. } | CliError::FiguresDiffer { .. } => false,
             _ => true,
         }
     }
@@ -117,6 +124,10 @@ impl fmt::Display for CliError {
                 path.display()
             ),
             CliError::CheckFailed { problems } => write!(f, "check found {problems} problem(s)"),
+            CliError::FiguresDiffer { differ, same } => write!(
+                f,
+                "figures --check: {differ} committed curve(s) differ from what the code gives ({same} re-derived)"
+            ),
             CliError::Threads { error } => {
                 write!(f, "--threads: cannot start the worker threads: {error}")
             }

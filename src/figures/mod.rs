@@ -14,7 +14,10 @@ use crate::simulation::EpisodeConfig;
 use std::collections::HashMap;
 use std::path::Path;
 
+mod check;
 mod plan;
+
+pub use check::{CurveCheck, Verdict, check};
 
 pub use plan::{CurveSpec, Figure, Sweep, WorldKey, plan, total_trials};
 
