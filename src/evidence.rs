@@ -126,6 +126,7 @@ mod tests {
             .load_documents(&load::embedded_documents(), Graph::Ontology)
             .unwrap();
         let queries = QuerySource::embedded();
+        crate::rules::entail(&store, &queries, &[Graph::Ontology]).unwrap();
         let mut writer = KnowledgeWriter::new(RuleSet::load(&queries).unwrap());
         let (cylinder, small) = (grasping("cylinder"), grasping("small"));
         let grasp = Grasp::new(Region::Middle, Force::Small);

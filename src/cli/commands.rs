@@ -216,12 +216,19 @@ pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<Polic
     })
 }
 
+/// What `figures` does: write the figures into a folder, or check those committed in one.
+pub enum FiguresTarget<'a> {
+    /// Run every curve and write the figures there.
+    Write(&'a Path),
+    /// Check the figures committed there, running the first trials of each curve again.
+    Check(&'a Path, afford::figures::Rerun),
+}
+
 pub fn figures(
-    out_dir: &Path,
+    target: FiguresTarget<'_>,
     protocol: &super::args::ProtocolArgs,
     episodes: usize,
     outcomes: Option<&Path>,
-    check: Option<(&Path, usize, bool)>,
     objects: &ObjectsArgs,
     hand: Option<&str>,
     inputs: &Inputs,
@@ -234,7 +241,9 @@ pub fn figures(
             flags: "--trials, --cap and --episodes",
         });
     }
-    check_output_dir(out_dir)?;
+    if let FiguresTarget::Write(dir) = target {
+        check_output_dir(dir)?;
+    }
     let session = super::visit::session_visiting(inputs, objects)?;
     let mut given = std::collections::HashMap::new();
     if let Some(path) = outcomes {
@@ -260,19 +269,13 @@ pub fn figures(
         episodes,
         hand,
     };
-    if let Some((dir, rerun, nominal_only)) = check {
-        let checks = afford::figures::check(
-            &session,
-            given,
-            &plan,
-            &settings,
-            dir,
-            rerun,
-            nominal_only,
-            &|_| {},
-        )?;
-        return report_check(&checks);
-    }
+    let out_dir = match target {
+        FiguresTarget::Write(dir) => dir,
+        FiguresTarget::Check(dir, rerun) => {
+            let checks = afford::figures::check(&session, given, &plan, &settings, dir, rerun)?;
+            return report_check(&checks);
+        }
+    };
     let trials_dir = out_dir.join("trials");
     std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
         path: trials_dir.display().to_string(),

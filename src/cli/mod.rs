@@ -187,11 +187,19 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             hand,
             inputs,
         } => commands::figures(
-            &out_dir,
+            match check.as_deref() {
+                Some(dir) => commands::FiguresTarget::Check(
+                    dir,
+                    afford::figures::Rerun {
+                        trials: rerun,
+                        nominal_only: !all_worlds,
+                    },
+                ),
+                None => commands::FiguresTarget::Write(&out_dir),
+            },
             &protocol,
             episodes,
             outcomes.as_deref(),
-            check.as_deref().map(|dir| (dir, rerun, !all_worlds)),
             &objects,
             hand.hand.as_deref(),
             &inputs,

@@ -59,18 +59,25 @@ fn curves(context: &Context<'_>, plan: &[Figure]) -> Vec<CurveSpec> {
     all
 }
 
-/// Check the curves of `plan` committed in `dir`, re-running the first `rerun` trials of each
-/// (of the nominal world's curves only when `nominal_only`: noisy worlds are costly to simulate).
+/// How much of the committed figures to run again.
+#[derive(Debug, Clone, Copy)]
+pub struct Rerun {
+    /// The first trials of each curve run again.
+    pub trials: usize,
+    /// Only the nominal world's curves (noisy worlds are costly to simulate).
+    pub nominal_only: bool,
+}
+
+/// Check the curves of `plan` committed in `dir`, running the first trials of each again.
 pub fn check(
     session: &Session,
     mut worlds: HashMap<WorldKey, Visits>,
     plan: &[Figure],
     settings: &Settings,
     dir: &Path,
-    rerun: usize,
-    nominal_only: bool,
-    progress: &(dyn Fn(usize) + Sync),
+    rerun: Rerun,
 ) -> Result<Vec<CurveCheck>, Error> {
+    let progress = &|_| {};
     let context = Context {
         session,
         seed: settings.seed,
@@ -91,15 +98,7 @@ pub fn check(
             });
             continue;
         };
-        let verdict = check_one(
-            &context,
-            &spec,
-            &committed,
-            dir,
-            rerun,
-            nominal_only,
-            &mut worlds,
-        )?;
+        let verdict = check_one(&context, &spec, &committed, dir, rerun, &mut worlds)?;
         checks.push(CurveCheck { stem, verdict });
     }
     Ok(checks)
@@ -110,8 +109,7 @@ fn check_one(
     spec: &CurveSpec,
     committed: &str,
     dir: &Path,
-    rerun: usize,
-    nominal_only: bool,
+    rerun: Rerun,
     worlds: &mut HashMap<WorldKey, Visits>,
 ) -> Result<Verdict, Error> {
     let path = trials_path(dir, spec);
@@ -138,10 +136,10 @@ fn check_one(
             "the committed curve is not the one its trials give".to_owned(),
         ));
     }
-    let count = if nominal_only && spec.world != WorldKey::NOMINAL {
+    let count = if rerun.nominal_only && spec.world != WorldKey::NOMINAL {
         0
     } else {
-        rerun.min(spec.trials)
+        rerun.trials.min(spec.trials)
     };
     if count > 0 {
         let result = context.experiment(spec, count, worlds)?;

@@ -17,7 +17,7 @@ use std::path::Path;
 mod check;
 mod plan;
 
-pub use check::{CurveCheck, Verdict, check};
+pub use check::{CurveCheck, Rerun, Verdict, check};
 
 pub use plan::{CurveSpec, Figure, Sweep, WorldKey, plan, total_trials};
 
