@@ -214,7 +214,9 @@ fn every_error_has_one_prefix_and_says_what_was_expected() {
             dir.path(),
             &["experiment", "--trials", "1", "--ties", "frist"],
         ),
-        &["afford: unknown ties 'frist': expected one of random, first (did you mean 'first'?)"],
+        &[
+            "afford: --ties: unknown ties 'frist': expected one of random, first (did you mean 'first'?)",
+        ],
         &[],
     );
     let unknown = run(dir.path(), &["experimnt"]);
@@ -279,7 +281,9 @@ fn the_smaller_things() {
                 "x.png",
             ],
         ),
-        &["afford: x.png: --render draws SVG: expected a .svg file, or - for standard output"],
+        &[
+            "afford: x.png: the storyboard is drawn as SVG: expected a .svg file, or - for standard output",
+        ],
         &[&dir.path().join("x.png").display().to_string()],
     );
     // JSON ends in a newline; a CONSTRUCT gives JSON-LD; CSV of a graph is refused.
@@ -299,7 +303,7 @@ fn the_smaller_things() {
     assert_bad_input(
         &run(dir.path(), &["query", "-e", construct, "--format", "csv"]),
         &[
-            "afford: -e: --format csv: a CONSTRUCT or DESCRIBE answer is a graph, not a table: expected --format table (Turtle) or json (JSON-LD)",
+            "afford: -e: --format csv: a CONSTRUCT or DESCRIBE answer is a graph, not a table: expected table (Turtle) or json (JSON-LD)",
         ],
         &[],
     );

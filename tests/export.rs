@@ -36,5 +36,14 @@ fn the_same_store_exports_byte_identically_with_one_ontology_header() {
     // The knowledge base saved twice from the same seed is the same file too.
     let again = dir.path().join("kb2.ttl");
     save_trial("ontology", again.to_str().unwrap());
-    assert_eq!(std::fs::read(&kb).unwrap(), std::fs::read(&again).unwrap());
+    // Apart from the run's start time in its evidence (fixed by SOURCE_DATE_EPOCH when set).
+    let without_time = |path: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.contains("startedAtTime"))
+            .map(str::to_owned)
+            .collect()
+    };
+    assert_eq!(without_time(&kb), without_time(&again));
 }

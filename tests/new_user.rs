@@ -323,7 +323,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
             &["experiment", "--trials", "1", "--queries", "qeuries"],
         ),
         &[
-            "afford: qeuries: --queries: no such folder: expected a folder laid out like queries/ (rules/, policy/, voting/, ...)",
+            "afford: qeuries: no such folder: expected a folder of SPARQL laid out like queries/ (rules/, policy/, voting/, ...)",
         ],
         &[],
     );
@@ -334,7 +334,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
         rule.join("70_diagnosis.ru"),
     )
     .unwrap();
-    let expected = "afford: mine/rule: a folder afford does not read: expected catalogue/, examples/, policy/, rules/, thompson/, voting/ (did you mean rules/?)";
+    let expected = "afford: mine/rule: a folder afford does not read: expected catalogue/, entailment/, evidence/, examples/, policy/, rules/, thompson/, voting/ (did you mean rules/?)";
     assert_bad_input(
         &run(
             dir.path(),
@@ -407,7 +407,7 @@ fn several_files_declaring_an_import_are_an_error_naming_them() {
     assert_bad_input(
         &run(dir.path(), &["check", "bottle.ttl"]),
         &[
-            "afford: bottle.ttl: owl:imports <https://w3id.org/afford/grasping> is declared by several files beside it: ./grasping-old.ttl, ./grasping.ttl: expected one (give the one meant with --ontology, or map it in a catalog-v001.xml)",
+            "afford: bottle.ttl: owl:imports <https://w3id.org/afford/grasping> is declared by several files beside it: ./grasping-old.ttl, ./grasping.ttl: expected one (give the one meant as an ontology file, or map it in a catalog-v001.xml)",
         ],
         &[],
     );

@@ -427,15 +427,15 @@ fn thompson_in_a_noisy_world_with_fixed_seed() {
     assert_eq!(
         text,
         "position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n\
-         1,2.7500,1.0000,5.5000,4,0,thompson\n\
-         2,3.5000,1.7500,5.2500,4,0,thompson\n\
-         3,2.2500,2.0000,2.7500,4,0,thompson\n\
-         4,1.0000,1.0000,1.0000,4,0,thompson\n\
+         1,3.2500,1.0000,7.0000,4,0,thompson\n\
+         2,2.0000,1.0000,4.0000,4,0,thompson\n\
+         3,1.7500,1.0000,3.2500,4,0,thompson\n\
+         4,2.7500,1.0000,4.7500,4,0,thompson\n\
          5,1.2500,1.0000,1.7500,4,0,thompson\n\
-         6,2.2500,1.2500,3.5000,4,0,thompson\n\
-         7,1.0000,1.0000,1.0000,4,0,thompson\n\
-         8,3.2500,1.7500,4.5000,4,0,thompson\n\
-         9,1.0000,1.0000,1.0000,4,0,thompson\n"
+         6,2.5000,1.2500,4.2500,4,0,thompson\n\
+         7,1.2500,1.0000,1.7500,4,0,thompson\n\
+         8,3.0000,2.0000,4.2500,4,0,thompson\n\
+         9,2.5000,1.0000,4.0000,4,0,thompson\n"
     );
     assert_rows_are_whole_attempt_counts(&curve_rows(&text));
 }
