@@ -429,8 +429,16 @@ fn names(line: &str, iri: &str, local: &str) -> bool {
     })
 }
 
-/// Parse the closure with horned-owl: the number of components, and what it could not understand.
-fn horned_parse(triples: &[&Triple]) -> Result<(usize, Vec<String>), String> {
+/// An ontology as horned-owl reads it from triples, and what it could not understand.
+pub type HornedRead = (
+    ConcreteRDFOntology<RcStr, Rc<AnnotatedComponent<RcStr>>>,
+    IncompleteParse<RcStr>,
+);
+
+/// Read triples with horned-owl (as N-Triples, the way Protégé's OWL API would read them).
+pub fn horned_read<'a>(
+    triples: impl IntoIterator<Item = &'a Triple>,
+) -> Result<HornedRead, String> {
     let mut ntriples = String::new();
     for triple in triples {
         ntriples.push_str(&triple.to_string());
@@ -442,10 +450,12 @@ fn horned_parse(triples: &[&Triple]) -> Result<(usize, Vec<String>), String> {
         format: Some(oxigraph::io::RdfFormat::NTriples),
     };
     let mut reader = std::io::BufReader::new(ntriples.as_bytes());
-    let (ontology, incomplete): (
-        ConcreteRDFOntology<RcStr, Rc<AnnotatedComponent<RcStr>>>,
-        IncompleteParse<RcStr>,
-    ) = horned_owl::io::rdf::reader::read(&mut reader, config).map_err(|e| e.to_string())?;
+    horned_owl::io::rdf::reader::read(&mut reader, config).map_err(|e| e.to_string())
+}
+
+/// Parse the closure with horned-owl: the number of components, and what it could not understand.
+fn horned_parse(triples: &[&Triple]) -> Result<(usize, Vec<String>), String> {
+    let (ontology, incomplete) = horned_read(triples.iter().copied())?;
     let set: SetOntology<RcStr> = ontology.into();
     let mut problems = Vec::new();
     if !incomplete.is_complete() {

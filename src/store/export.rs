@@ -137,8 +137,7 @@ pub struct FunctionalSyntaxError {
 /// then by value), so the same triples give the same bytes. Refused when any triple is not OWL 2
 /// horned-owl reads, rather than leaving it out silently.
 pub fn functional_syntax(triples: &[Triple]) -> Result<Vec<u8>, FunctionalSyntaxError> {
-    use horned_owl::io::rdf::reader::{ConcreteRDFOntology, IncompleteParse};
-    use horned_owl::model::{AnnotatedComponent, Build, RcStr};
+    use horned_owl::model::{AnnotatedComponent, RcStr};
     use horned_owl::ontology::component_mapped::ComponentMappedOntology;
     use horned_owl::ontology::set::SetOntology;
     use std::rc::Rc;
@@ -146,22 +145,7 @@ pub fn functional_syntax(triples: &[Triple]) -> Result<Vec<u8>, FunctionalSyntax
         unread: 0,
         examples: vec![message],
     };
-    let mut ntriples = String::new();
-    for triple in triples {
-        ntriples.push_str(&triple.to_string());
-        ntriples.push_str(" .\n");
-    }
-    let build: Build<RcStr> = Build::new_rc();
-    let config = horned_owl::io::RDFParserConfiguration {
-        common: horned_owl::io::ParserConfiguration::new(&build),
-        format: Some(oxigraph::io::RdfFormat::NTriples),
-    };
-    let mut reader = std::io::BufReader::new(ntriples.as_bytes());
-    let (ontology, incomplete): (
-        ConcreteRDFOntology<RcStr, Rc<AnnotatedComponent<RcStr>>>,
-        IncompleteParse<RcStr>,
-    ) = horned_owl::io::rdf::reader::read(&mut reader, config)
-        .map_err(|e| failed(e.to_string()))?;
+    let (ontology, incomplete) = crate::ontology::check::horned_read(triples).map_err(failed)?;
     if !incomplete.is_complete() {
         let mut examples: Vec<String> = incomplete
             .simple
