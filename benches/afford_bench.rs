@@ -2,6 +2,7 @@
 //!
 //! - rules: time to record one attempt (writer + rules to a fixpoint), target ≤ 100 µs;
 //! - ontology choice: one evidence query and decision;
+//! - plan: each policy query's best time and the part of it oxigraph spends planning;
 //! - dataset: the 144 episodes, target ≤ 2 s;
 //! - hands: each hand's 144-episode dataset on a 2-thread pool, target ≤ 2 s per hand;
 //! - experiment: per approach, trials per second at 10,000 trials (AFFORD_BENCH_TRIALS overrides)
@@ -113,6 +114,21 @@ fn main() {
         }
         let per = started.elapsed().as_secs_f64() * 1e6 / n as f64;
         println!("sparql: one empty query (ASK {{}}): {per:.1} µs");
+
+        // Where a query's time goes: oxigraph plans (optimises) every execution again, and its
+        // explanation says how long planning took. The best of many runs is the floor on this
+        // machine, whatever the load.
+        for path in [
+            "voting/votes.rq",
+            "thompson/evidence.rq",
+            "policy/ontology_evidence.rq",
+            "policy/diagnosis.rq",
+        ] {
+            let (best_total, best_planning) = best_of(&store, &queries, path, &shape, &size, 300);
+            println!(
+                "plan {path}: best of 300 on a 30-attempt knowledge base: {best_total:.1} µs, of which planning {best_planning:.1} µs"
+            );
+        }
     }
 
     let world = Dataset::simulate(&session.catalogue, &EpisodeConfig::default())
@@ -254,6 +270,50 @@ fn main() {
             peak_rss()
         );
     }
+}
+
+/// Best total and best planning time (µs) of `runs` executions of a query file, the object's
+/// shape and size bound, with planning as oxigraph's explanation reports it.
+fn best_of(
+    store: &KnowledgeStore,
+    queries: &QuerySource,
+    path: &str,
+    shape: &oxigraph::model::NamedNode,
+    size: &oxigraph::model::NamedNode,
+    runs: usize,
+) -> (f64, f64) {
+    let (_, text) = queries.text(path).unwrap();
+    let mut prepared = oxigraph::sparql::SparqlEvaluator::new()
+        .parse_query(&text)
+        .unwrap();
+    prepared.dataset_mut().set_default_graph_as_union();
+    let (mut best_total, mut best_planning) = (f64::MAX, f64::MAX);
+    for _ in 0..runs {
+        let bound = prepared
+            .clone()
+            .substitute_variable(
+                oxigraph::sparql::Variable::new_unchecked("shape"),
+                shape.clone(),
+            )
+            .substitute_variable(
+                oxigraph::sparql::Variable::new_unchecked("size"),
+                size.clone(),
+            );
+        let started = Instant::now();
+        let (results, explanation) = bound.on_store(store.oxigraph()).explain();
+        if let Ok(oxigraph::sparql::QueryResults::Solutions(solutions)) = results {
+            for solution in solutions {
+                std::hint::black_box(solution.unwrap());
+            }
+        }
+        best_total = best_total.min(started.elapsed().as_secs_f64() * 1e6);
+        let mut json = Vec::new();
+        explanation.write_in_json(&mut json).unwrap();
+        let json: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        let planning = json["planning duration in seconds"].as_f64().unwrap() * 1e6;
+        best_planning = best_planning.min(planning);
+    }
+    (best_total, best_planning)
 }
 
 /// The process's peak resident set size, from /proc/self/status (Linux; "unknown" elsewhere).
