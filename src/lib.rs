@@ -5,6 +5,7 @@ pub mod approach;
 pub mod catalogue;
 pub mod catalogues;
 pub mod dataset;
+pub mod disagree;
 pub mod domain;
 pub mod error;
 pub mod evidence;

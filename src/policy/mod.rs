@@ -18,7 +18,7 @@ pub mod voting;
 #[cfg(test)]
 mod explain_tests;
 #[cfg(test)]
-mod test_kb;
+pub(crate) mod test_kb;
 
 pub use evidence::{force_of, region_of};
 
