@@ -86,14 +86,22 @@ fn a_shape_level_generalisation_one_size_refutes_is_listed() {
     assert_eq!(run.status, 0, "{}", run.stderr);
     let run = afford(&[
         "query",
-        "queries/examples/generalisations_contradicted.rq",
+        "queries/disagree/generalisations_contradicted.rq",
         "--data",
         kb.to_str().unwrap(),
         "--format",
         "csv",
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
-    // The large salt box slips at the small force from above; the medium one is lifted so.
-    let row = "https://w3id.org/afford/learned#BoxLarge,above,small,same shape,https://w3id.org/afford/learned#BoxMedium,1";
+    // The large salt box slips at the small force from above; the medium one is lifted so (by
+    // the attempt the row names, whose axioms `afford disagree` prints).
+    let (kb, g) = (
+        "https://w3id.org/afford/learned#",
+        "https://w3id.org/afford/grasping#",
+    );
+    let row = format!(
+        "{kb}BoxLarge,{g}box,{g}large,{g}above,{g}smallForce,1,0,same shape,{kb}BoxMedium,1,1,{kb}Attempt00126"
+    );
     assert!(run.stdout.lines().any(|l| l == row), "{}", run.stdout);
+    assert_eq!(run.stdout.lines().count(), 71);
 }

@@ -36,5 +36,7 @@ mod figures;
 mod quality;
 // `afford verify`: claims re-tested in physics.
 mod verify;
+// `afford disagree`: inferred claims the evidence contradicts, with the axioms to change.
+mod disagree;
 // Evidence as triples in saved knowledge, and its example query.
 mod evidence;

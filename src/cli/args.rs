@@ -89,6 +89,8 @@ pub enum Command {
     },
     /// Re-test each claim of a knowledge base in physics: a report row per claim and object.
     Verify(super::trust::VerifyArgs),
+    /// Where inferred claims and the evidence disagree, each with the axiom to change in Protégé.
+    Disagree(super::trust::DisagreeArgs),
     /// Every catalogue object × 16 grasps, simulated in parallel.
     Dataset {
         /// Write the training set as CSV (`-`: standard output).

@@ -29,6 +29,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Check { paths } => run_check(&paths),
         Command::Verify(args) => trust::verify(&args).map_err(CliError::from),
+        Command::Disagree(args) => trust::disagree(&args).map_err(CliError::from),
         Command::Query {
             file,
             expression,

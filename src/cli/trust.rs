@@ -1,5 +1,7 @@
 //! `afford verify`: the claims of a knowledge base re-tested in physics (the library's
-//! `verify`), printed or written as TSV or JSON, with ROBOT-style `--fail-on` exit statuses.
+//! `verify`), and `afford disagree`: where inferred claims and the evidence disagree (the
+//! library's `disagree`); each printed or written as TSV or JSON, with ROBOT-style `--fail-on`
+//! exit statuses.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -126,14 +128,99 @@ pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
         args.seed,
         started.elapsed().as_secs_f64()
     );
-    let threshold = match args.fail_on {
+    gate("verify", args.fail_on, report.worst())
+}
+
+/// `afford disagree`'s options.
+#[derive(Debug, Clone, Args)]
+pub struct DisagreeArgs {
+    /// A knowledge base (as `experiment --save-kb` or `dataset --ttl` writes it; repeatable).
+    #[arg(long = "data", value_name = "KB")]
+    pub data: Vec<PathBuf>,
+    /// The report's form on standard output (when no --output is given): a block per
+    /// disagreement, or a row each.
+    #[arg(long, value_enum, default_value_t = DisagreeFormat::Table)]
+    pub format: DisagreeFormat,
+    /// Write the report to this file, TSV or JSON by its extension (repeatable).
+    #[arg(long = "output", short = 'o', value_name = "FILE.tsv|FILE.json")]
+    pub output: Vec<PathBuf>,
+    /// Exit 1 when a disagreement is at this level or worse: error (the grasp fails on the type
+    /// more often than not, by the 95 % Wilson interval), warn (any disagreement the interval
+    /// does not set aside) or none.
+    #[arg(long = "fail-on", value_enum, default_value_t = FailOn::Error)]
+    pub fail_on: FailOn,
+    #[command(flatten)]
+    pub inputs: Inputs,
+}
+
+/// A disagreement report's form on standard output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DisagreeFormat {
+    /// A block per disagreement: the claim, the evidence, the axioms and their files.
+    Table,
+    /// Tab-separated values, a header and a row per disagreement.
+    Tsv,
+    /// One JSON object.
+    Json,
+}
+
+/// Run `afford disagree`.
+pub fn disagree(args: &DisagreeArgs) -> Result<(), Error> {
+    let started = Instant::now();
+    let formats = args
+        .output
+        .iter()
+        .map(|path| format_of(path).map(|f| (path.as_path(), f)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let session = Session::open(&super::options(&args.inputs, &args.data))?;
+    let documents: Vec<&afford::ontology::load::Document> =
+        session.data.iter().chain(&session.documents).collect();
+    let report = afford::disagree::disagreements(&session.store, &session.queries, &documents)?;
+    if formats.is_empty() {
+        let text = match args.format {
+            DisagreeFormat::Table => report.to_table(),
+            DisagreeFormat::Tsv => report.to_tsv(),
+            DisagreeFormat::Json => report.to_json(),
+        };
+        super::print(text.as_bytes());
+    } else {
+        let files: Vec<(&Path, Vec<u8>)> = formats
+            .iter()
+            .map(|(path, format)| {
+                let text = match format {
+                    ReportFormat::Tsv => report.to_tsv(),
+                    ReportFormat::Json => report.to_json(),
+                };
+                (*path, text.into_bytes())
+            })
+            .collect();
+        write_outputs(&files)?;
+    }
+    let (errors, warnings, infos) = report.counts();
+    let files: Vec<String> = args.data.iter().map(|p| p.display().to_string()).collect();
+    eprintln!(
+        "afford: {} disagreements in {}: ERROR {errors}, WARN {warnings}, INFO {infos} ({:.1} s)",
+        report.disagreements.len(),
+        if files.is_empty() {
+            "no knowledge base (no --data)".to_owned()
+        } else {
+            files.join(", ")
+        },
+        started.elapsed().as_secs_f64()
+    );
+    gate("disagree", args.fail_on, report.worst())
+}
+
+/// Exit 1 (a `Refuted` error) when the worst row is at the `--fail-on` level or worse.
+fn gate(command: &str, fail_on: FailOn, worst: Option<Level>) -> Result<(), Error> {
+    let threshold = match fail_on {
         FailOn::Error => Some(Level::Error),
         FailOn::Warn => Some(Level::Warn),
         FailOn::None => None,
     };
-    match (threshold, report.worst()) {
+    match (threshold, worst) {
         (Some(threshold), Some(worst)) if worst >= threshold => Err(Error::Refuted(format!(
-            "verify: rows at {} or worse (--fail-on {})",
+            "{command}: rows at {} or worse (--fail-on {})",
             threshold.name(),
             threshold.name().to_lowercase()
         ))),

@@ -5,12 +5,15 @@ use super::{Axiom, Disagreement, Report, Source};
 use crate::ontology::vocab::local_name;
 
 impl Report {
-    /// A block per disagreement, worst first: the claim, the evidence, the axioms and their files.
-    /// Nothing for an empty report.
+    /// A block per disagreement, worst first, with an empty line between: the claim, the
+    /// evidence, the axioms and their files. Nothing for an empty report.
     pub fn to_table(&self) -> String {
         let mut out = String::new();
-        for d in &self.disagreements {
+        for (index, d) in self.disagreements.iter().enumerate() {
             let (low, high) = d.interval();
+            if index > 0 {
+                out.push('\n');
+            }
             out += &format!(
                 "{} {} {} ({})\n",
                 d.level().name(),
