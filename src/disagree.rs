@@ -62,7 +62,9 @@ impl Kind {
     pub fn description(self) -> &'static str {
         match self {
             Kind::Type => "known successful grasp of the type, which also failed on it",
-            Kind::Shape => "actionShape: succeeded on a type of the same shape, failed on this size",
+            Kind::Shape => {
+                "actionShape: succeeded on a type of the same shape, failed on this size"
+            }
             Kind::Size => "actionSize: succeeded on a type of the same size, failed on this shape",
         }
     }
@@ -178,12 +180,18 @@ pub fn disagreements(
     let mut found = type_claims(store, queries, &locator)?;
     found.extend(generalisations(store, queries, &locator)?);
     found.sort_by(|a, b| {
-        (std::cmp::Reverse(a.level()), a.kind, a.object_type.as_str(), a.grasp).cmp(&(
-            std::cmp::Reverse(b.level()),
-            b.kind,
-            b.object_type.as_str(),
-            b.grasp,
-        ))
+        (
+            std::cmp::Reverse(a.level()),
+            a.kind,
+            a.object_type.as_str(),
+            a.grasp,
+        )
+            .cmp(&(
+                std::cmp::Reverse(b.level()),
+                b.kind,
+                b.object_type.as_str(),
+                b.grasp,
+            ))
     });
     Ok(Report {
         disagreements: found,
@@ -277,7 +285,9 @@ fn type_claims(
                 sources: Vec::new(),
                 axioms: Vec::new(),
             });
-        entry.axioms.extend(locator.success_axioms(&object_type, &held));
+        entry
+            .axioms
+            .extend(locator.success_axioms(&object_type, &held));
         Ok(())
     })?;
     Ok(found.into_values().collect())

@@ -23,8 +23,15 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
             "0"
         ]
     );
-    assert_eq!((refuted[9], refuted[10], refuted[11]), ("refuted", "1", "1"));
-    assert!(run.stderr.contains("ERROR 1, WARN 0, INFO 6"), "{}", run.stderr);
+    assert_eq!(
+        (refuted[9], refuted[10], refuted[11]),
+        ("refuted", "1", "1")
+    );
+    assert!(
+        run.stderr.contains("ERROR 1, WARN 0, INFO 6"),
+        "{}",
+        run.stderr
+    );
 
     // disagree: the generalisation of that success to the other bottles fails 8 times in 8 on
     // each; the axioms named are the types' definitions and the lucky attempt's.
@@ -32,8 +39,7 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
     let run = afford(&["disagree", "--data", &kb, "--format", "tsv"]);
     assert_eq!(run.status, 1, "{}", run.stderr);
     assert!(
-        run.stderr
-            .contains("10 disagreements in ")
+        run.stderr.contains("10 disagreements in ")
             && run.stderr.contains("ERROR 4, WARN 6, INFO 0"),
         "{}",
         run.stderr
@@ -90,7 +96,10 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
         ]
     );
     let own = &rows[4];
-    assert_eq!((own[5], own[6], own[7], own[8]), ("2", "1", "0.095", "0.905"));
+    assert_eq!(
+        (own[5], own[6], own[7], own[8]),
+        ("2", "1", "0.095", "0.905")
+    );
     assert_eq!(own[10], "BoxLarge SubClassOf affords some Attempt00026");
 
     // The reader's block names the same axiom and file.
@@ -100,8 +109,9 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
         "ERROR shape CylinderLarge affords top/large (actionShape: succeeded on a type of the same shape, failed on this size)\n  evidence: 0 of 8 attempts succeeded, 95 % Wilson interval [0.000, 0.324]\n  generalised from: CylinderSmall 1/1\n"
     ), "{}", run.stdout);
     assert!(
-        run.stdout
-            .contains(&format!("CylinderSmall SubClassOf affords some Attempt00001    in {kb}\n")),
+        run.stdout.contains(&format!(
+            "CylinderSmall SubClassOf affords some Attempt00001    in {kb}\n"
+        )),
         "{}",
         run.stdout
     );
@@ -136,11 +146,23 @@ fn disagreements_are_written_as_json_and_tsv() {
     let first = &json["rows"][0];
     assert_eq!(first["kind"], "shape");
     assert_eq!(first["object_type"], format!("{LEARNED}CylinderLarge"));
-    assert_eq!((&first["region"], &first["force"]), (&"top".into(), &"large".into()));
+    assert_eq!(
+        (&first["region"], &first["force"]),
+        (&"top".into(), &"large".into())
+    );
     assert_eq!(first["interval"][1], 0.324);
-    assert_eq!(first["generalised_from"][0]["object_type"], format!("{LEARNED}CylinderSmall"));
-    assert_eq!(first["axioms"][1]["subject"], format!("{LEARNED}CylinderSmall"));
-    assert_eq!(first["axioms"][2]["axiom"], "Attempt00001 SubClassOf leadsTo value success");
+    assert_eq!(
+        first["generalised_from"][0]["object_type"],
+        format!("{LEARNED}CylinderSmall")
+    );
+    assert_eq!(
+        first["axioms"][1]["subject"],
+        format!("{LEARNED}CylinderSmall")
+    );
+    assert_eq!(
+        first["axioms"][2]["axiom"],
+        "Attempt00001 SubClassOf leadsTo value success"
+    );
     assert_eq!(first["axioms"][2]["in"], kb.as_str());
 }
 
@@ -150,9 +172,21 @@ fn a_knowledge_base_without_disagreement_gives_an_empty_report_and_exit_0() {
     // Every claim holds in physics too.
     let run = afford(&["verify", &kb]);
     assert_eq!(run.status, 0, "{}", run.stderr);
-    assert!(run.stderr.contains("ERROR 0, WARN 0, INFO 9"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("ERROR 0, WARN 0, INFO 9"),
+        "{}",
+        run.stderr
+    );
     for format in ["table", "tsv", "json"] {
-        let run = afford(&["disagree", "--data", &kb, "--format", format, "--fail-on", "warn"]);
+        let run = afford(&[
+            "disagree",
+            "--data",
+            &kb,
+            "--format",
+            format,
+            "--fail-on",
+            "warn",
+        ]);
         assert_eq!(run.status, 0, "{}", run.stderr);
         assert!(run.stderr.contains("0 disagreements in"), "{}", run.stderr);
         match format {
@@ -175,7 +209,9 @@ fn bad_disagree_input_exits_2_and_writes_nothing() {
     let run = afford(&["disagree", "--data", &data("lucky_success.ttl"), "-o", out]);
     assert_bad_input(
         &run,
-        &[&format!("afford: {out}: unknown report format: expected .tsv or .json")],
+        &[&format!(
+            "afford: {out}: unknown report format: expected .tsv or .json"
+        )],
         &[out],
     );
     let run = afford(&["disagree", "--data", &data("no_such_kb.ttl")]);

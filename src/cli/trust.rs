@@ -62,9 +62,10 @@ pub enum ReportFormat {
 /// The level that fails the run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FailOn {
-    /// A refuted claim.
+    /// A row at ERROR: a claim refuted (verify: by physics; disagree: by the evidence).
     Error,
-    /// A refuted, weak or untested claim.
+    /// A row at WARN or ERROR (verify: also weak or untested claims; disagree: any the
+    /// interval does not set aside).
     Warn,
     /// Never.
     None,

@@ -75,7 +75,10 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
     let shape = &report.disagreements[1];
     assert_eq!(shape.object_type.as_str(), learned("CylinderLarge"));
     assert_eq!(shape.sources.len(), 1);
-    assert_eq!(shape.sources[0].object_type.as_str(), learned("CylinderMedium"));
+    assert_eq!(
+        shape.sources[0].object_type.as_str(),
+        learned("CylinderMedium")
+    );
     assert_eq!(
         shape.sources[0].counts,
         Counts {
@@ -98,7 +101,10 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
         (size.kind, size.object_type.as_str()),
         (Kind::Size, learned("BoxSmall").as_str())
     );
-    assert_eq!(size.sources[0].object_type.as_str(), learned("CylinderSmall"));
+    assert_eq!(
+        size.sources[0].object_type.as_str(),
+        learned("CylinderSmall")
+    );
     assert_eq!(
         size.sources[0].counts,
         Counts {
@@ -112,7 +118,12 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
 fn levels_follow_the_wilson_interval_of_the_type_evidence() {
     let report = report(&kb());
     // 1 of 3, 0 of 1: intervals straddle one half.
-    assert!(report.disagreements.iter().all(|d| d.level() == Level::Warn));
+    assert!(
+        report
+            .disagreements
+            .iter()
+            .all(|d| d.level() == Level::Warn)
+    );
     assert_eq!(report.counts(), (0, 3, 0));
     assert_eq!(report.worst(), Some(Level::Warn));
     // Seven more slips of the small cylinder: 1 of 10 is an ERROR, and worst first.
@@ -125,7 +136,10 @@ fn levels_follow_the_wilson_interval_of_the_type_evidence() {
     assert_eq!((first.kind, first.counts.attempts), (Kind::Type, 10));
     assert_eq!(first.level(), Level::Error);
     let (low, high) = first.interval();
-    assert!((low - 0.0179).abs() < 1e-3 && (high - 0.4042).abs() < 1e-3, "{low} {high}");
+    assert!(
+        (low - 0.0179).abs() < 1e-3 && (high - 0.4042).abs() < 1e-3,
+        "{low} {high}"
+    );
     // The size-level row now rests on 1 success in 10 on the small cylinder.
     assert_eq!(report.counts(), (1, 2, 0));
 }
