@@ -131,10 +131,6 @@ fn main() {
         }
     }
 
-    let world = Dataset::simulate(&session.catalogue, &EpisodeConfig::default())
-        .unwrap()
-        .outcome_table(&session.catalogue);
-    let oracle = world.successes();
     if wanted("dataset") {
         let started = Instant::now();
         let runs = 3;
@@ -207,6 +203,11 @@ fn main() {
     }
 
     if wanted("experiment") {
+        // The world the trials meet: simulated only when an experiment is asked for.
+        let world = Dataset::simulate(&session.catalogue, &EpisodeConfig::default())
+            .unwrap()
+            .outcome_table(&session.catalogue);
+        let oracle = world.successes();
         let perceived = experiment::perceive_catalogue(&session.catalogue).unwrap();
         let trials: usize = std::env::var("AFFORD_BENCH_TRIALS")
             .ok()
