@@ -5,7 +5,7 @@ use super::vocab::{
     self, GRASPING, HANDS, OBJECTS, OWL, RDF, RDFS, REQUIRED_CLASSES, REQUIRED_DATA_PROPERTIES,
     REQUIRED_OBJECT_PROPERTIES, XSD,
 };
-use crate::store::results::compact_iri;
+use crate::ontology::vocab::compact_iri;
 use horned_owl::io::rdf::reader::{ConcreteRDFOntology, IncompleteParse};
 use horned_owl::model::{AnnotatedComponent, Build, RcStr};
 use horned_owl::ontology::set::SetOntology;

@@ -47,6 +47,19 @@ pub const PREFIXES: [(&str, &str); 7] = [
     ("xsd", XSD),
 ];
 
+/// An IRI with afford's prefixes applied.
+pub fn compact_iri(iri: &str) -> String {
+    for (prefix, namespace) in PREFIXES {
+        if let Some(local) = iri.strip_prefix(namespace)
+            && !local.is_empty()
+            && !local.contains(['/', '#'])
+        {
+            return format!("{prefix}:{local}");
+        }
+    }
+    format!("<{iri}>")
+}
+
 /// A term of the grasping ontology by local name.
 pub fn grasping(local: &str) -> NamedNode {
     NamedNode::new_unchecked(format!("{GRASPING}{local}"))

@@ -2,7 +2,6 @@
 //! JSON results formats, and Turtle for graphs).
 
 use super::{Answer, Solutions, StoreError};
-use crate::ontology::vocab::PREFIXES;
 use oxigraph::io::RdfFormat;
 use oxigraph::model::Term;
 use oxigraph::sparql::results::{QueryResultsFormat, QueryResultsSerializer};
@@ -29,18 +28,7 @@ pub fn show_term(term: &Term) -> String {
     }
 }
 
-/// An IRI with afford's prefixes applied.
-pub fn compact_iri(iri: &str) -> String {
-    for (prefix, namespace) in PREFIXES {
-        if let Some(local) = iri.strip_prefix(namespace)
-            && !local.is_empty()
-            && !local.contains(['/', '#'])
-        {
-            return format!("{prefix}:{local}");
-        }
-    }
-    format!("<{iri}>")
-}
+pub use crate::ontology::vocab::compact_iri;
 
 /// Write an answer in the given format.
 pub fn write_answer(answer: &Answer, format: OutputFormat) -> Result<Vec<u8>, StoreError> {
