@@ -97,6 +97,8 @@ impl Error {
                     | StoreError::Read { .. }
                     | StoreError::Io { .. }
                     | StoreError::UnexpectedResult { .. }
+                    | StoreError::BadEndpoint { .. }
+                    | StoreError::BadRunId { .. }
             ),
         }
     }

@@ -18,6 +18,7 @@ pub mod policy;
 pub mod quality_report;
 pub mod report;
 pub mod rules;
+pub mod served;
 pub mod session;
 pub mod shape_rule;
 pub mod simulation;

@@ -63,6 +63,8 @@ pub enum Command {
         #[arg(long, conflicts_with_all = ["file", "expression"])]
         list: bool,
         #[command(flatten)]
+        server: EndpointArgs,
+        #[command(flatten)]
         inputs: Inputs,
     },
     /// One grasp episode in the simulator: its outcome and measurements.
@@ -157,6 +159,31 @@ pub enum Command {
         /// How to print the curves.
         #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
         format: ReportFormat,
+        #[command(flatten)]
+        server: EndpointArgs,
+        /// With --endpoint: the run's identifier in its graphs' and learned IRIs (default: the
+        /// start time and process id), letters, digits, '-' and '_'.
+        #[arg(long, value_name = "ID", requires = "endpoint")]
+        run_id: Option<String>,
+        /// With --endpoint: this many robots learn at once into one shared graph per trial, each
+        /// its own trial stream (robot 1's is the lone robot's); the curve is over all of them.
+        #[arg(long, value_name = "N", requires = "endpoint", value_parser = at_least_one)]
+        robots: Option<usize>,
+        #[command(flatten)]
+        inputs: Inputs,
+    },
+    /// Load a saved knowledge base into a SPARQL server (Graph Store Protocol): the ontology and
+    /// what it entails in their graphs, the knowledge and what the rules infer from it added to
+    /// the learned and inferred graphs (nothing on the server is deleted but the ontology's).
+    Push {
+        /// Knowledge-base files (Turtle, RDF/XML, ...) to push.
+        files: Vec<PathBuf>,
+        /// The learned graph to add to (default: afford's learned graph); its inferred graph is
+        /// the name with /learned made /inferred.
+        #[arg(long, value_name = "IRI")]
+        graph: Option<String>,
+        #[command(flatten)]
+        server: EndpointArgs,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -275,6 +302,8 @@ pub enum Command {
         #[arg(long, conflicts_with = "without_inferred")]
         only_inferred: bool,
         #[command(flatten)]
+        server: EndpointArgs,
+        #[command(flatten)]
         inputs: Inputs,
     },
 }
@@ -343,6 +372,21 @@ pub struct NoiseArgs {
     /// Noisy episodes simulated per object and grasp (with --noise); an attempt draws one.
     #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
     pub episodes: usize,
+}
+
+/// A SPARQL 1.1 server the learned and inferred graphs live in.
+#[derive(Debug, Clone, Args)]
+pub struct EndpointArgs {
+    /// A SPARQL 1.1 server's query URL (`oxigraph serve`: http://127.0.0.1:7878/query): read
+    /// (and, for experiment, learn into) its graphs instead of the files.
+    #[arg(long, value_name = "URL")]
+    pub endpoint: Option<String>,
+    /// Its update URL (default: the query URL's /query made /update, else the query URL).
+    #[arg(long, value_name = "URL", requires = "endpoint")]
+    pub update_endpoint: Option<String>,
+    /// Its Graph Store Protocol URL (default: /query made /store, else the query URL).
+    #[arg(long, value_name = "URL", requires = "endpoint")]
+    pub store_endpoint: Option<String>,
 }
 
 /// The protocol's figures: trials, seed and attempt cap.

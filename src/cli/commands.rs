@@ -191,6 +191,9 @@ pub struct ExperimentArgs {
     pub save_kb: Option<PathBuf>,
     pub save_inferred: Option<PathBuf>,
     pub format: ReportFormat,
+    pub server: super::args::EndpointArgs,
+    pub run_id: Option<String>,
+    pub robots: Option<usize>,
 }
 
 fn approach_of(arg: ApproachArg) -> Approach {
@@ -328,6 +331,14 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     if transfer && args.outcomes.is_some() {
         return Err(CliError::OutcomesWithTransfer);
     }
+    if transfer && args.robots.is_some() {
+        return Err(CliError::NotWithEndpoint {
+            flags: "--robots with --train/--test",
+            reason: "a fleet runs the paper's one block",
+        });
+    }
+    // The server is asked before any work: one that is down is reported at once.
+    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
     let hand = session.hands.select(args.hand.as_deref())?;
     let options = PolicyOptions {
         switch: args.hybrid.switch,
@@ -365,8 +376,16 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     for approach_arg in &args.approaches {
         let approach = approach_of(*approach_arg);
         let factory = factory(approach);
+        let remote = remote
+            .as_ref()
+            .map(|r| super::server::run_for(r, approach.name(), several));
+        let make_runner = || match &remote {
+            Some(remote) => remote.runner(&factory, None),
+            None => factory.runner(),
+        };
         // A transfer also runs its test block alone, so twice the trials.
-        let runs = if transfer { 2 } else { 1 };
+        let runs = if transfer || args.robots.is_some() { 2 } else { 1 };
+        let mut lone = None;
         let bar = progress_bar(args.trials * runs, approach.name());
         let started = std::time::Instant::now();
         let (result, comparison) = pool.install(|| {
@@ -377,19 +396,26 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                     &protocol,
                     &visits.perceived,
                     visits.world(),
-                    || factory.runner(),
+                    make_runner,
                     &progress,
                 )
                 .map(|t| {
                     let lines = super::visit::transfer_lines(&session.visits, &t);
                     (t.transfer, Some(lines))
                 })
+            } else if let (Some(remote), Some(robots)) = (&remote, args.robots) {
+                super::server::fleet(remote, &factory, robots, &config, &visits, &progress).map(
+                    |(fleet, lines, curve)| {
+                        lone = Some(curve);
+                        (fleet, Some(lines))
+                    },
+                )
             } else {
                 experiment::run_experiment(
                     &config,
                     &visits.perceived,
                     visits.world(),
-                    || factory.runner(),
+                    make_runner,
                     &progress,
                 )
                 .map(|r| (r, None))
@@ -411,6 +437,11 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         }
         curves.push((result.policy, result.curve));
         seconds.push(elapsed.as_secs_f64());
+        if let Some(curve) = lone {
+            // The lone robot's curve beside the fleet's.
+            curves.push(curve);
+            seconds.push(elapsed.as_secs_f64());
+        }
     }
     match args.format {
         ReportFormat::Table => {}

@@ -52,6 +52,25 @@ pub enum CliError {
         /// Curves re-derived.
         same: usize,
     },
+    /// A command that needs a server given none.
+    NoEndpoint {
+        /// The command.
+        command: &'static str,
+    },
+    /// `--graph` that is not an IRI.
+    BadGraph {
+        /// The text given.
+        iri: String,
+        /// Why.
+        message: String,
+    },
+    /// Flags that cannot go together with `--endpoint` (or `--robots`).
+    NotWithEndpoint {
+        /// The flags, as a phrase.
+        flags: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
     /// The worker threads could not be started: the engine's failure, not the input's.
     Threads {
         /// The thread pool's error.
@@ -128,6 +147,13 @@ impl fmt::Display for CliError {
                 f,
                 "figures --check: {differ} committed curve(s) differ from what the code gives ({same} re-derived)"
             ),
+            CliError::NoEndpoint { command } => {
+                write!(f, "{command}: expected --endpoint URL (a SPARQL 1.1 server's query URL)")
+            }
+            CliError::BadGraph { iri, message } => {
+                write!(f, "--graph {iri}: expected an absolute IRI ({message})")
+            }
+            CliError::NotWithEndpoint { flags, reason } => write!(f, "{flags}: {reason}"),
             CliError::Threads { error } => {
                 write!(f, "--threads: cannot start the worker threads: {error}")
             }

@@ -8,6 +8,7 @@ mod inspect;
 mod objects;
 mod outputs;
 mod records;
+mod server;
 mod trust;
 mod visit;
 mod worlds;
@@ -35,13 +36,17 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             data,
             format,
             list,
+            server,
             inputs,
         } => run_query(
-            file.as_deref(),
-            expression.as_deref(),
-            &data,
-            format,
-            list,
+            QueryArgs {
+                file: file.as_deref(),
+                expression: expression.as_deref(),
+                data: &data,
+                format,
+                list,
+                server: &server,
+            },
             &inputs,
         ),
         Command::Export {
@@ -49,6 +54,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             data,
             without_inferred,
             only_inferred,
+            server,
             inputs,
         } => {
             outputs::check_outputs(&[&out])?;
@@ -59,8 +65,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             } else {
                 &[Graph::Ontology, Graph::Learned, Graph::Inferred]
             };
-            run_export(&out, &data, graphs, &inputs)
+            run_export(&out, &data, graphs, &server, &inputs)
         }
+        Command::Push {
+            files,
+            graph,
+            server,
+            inputs,
+        } => server::push(&files, graph.as_deref(), &server, &inputs),
         Command::Simulate {
             object,
             region,
@@ -113,6 +125,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             save_inferred,
             format,
             hybrid,
+            server,
+            run_id,
+            robots,
             inputs,
         } => commands::experiment(
             commands::ExperimentArgs {
@@ -132,6 +147,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 save_kb,
                 save_inferred,
                 format,
+                server,
+                run_id,
+                robots,
             },
             &inputs,
         ),
@@ -328,14 +346,24 @@ fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
     }
 }
 
-fn run_query(
-    file: Option<&Path>,
-    expression: Option<&str>,
-    data: &[std::path::PathBuf],
+struct QueryArgs<'a> {
+    file: Option<&'a Path>,
+    expression: Option<&'a str>,
+    data: &'a [std::path::PathBuf],
     format: Format,
     list: bool,
-    inputs: &Inputs,
-) -> Result<(), CliError> {
+    server: &'a args::EndpointArgs,
+}
+
+fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
+    let QueryArgs {
+        file,
+        expression,
+        data,
+        format,
+        list,
+        server,
+    } = args;
     if list {
         if let Some(folder) = &inputs.queries {
             afford::session::check_queries_folder(folder)?;
@@ -371,8 +399,13 @@ fn run_query(
             error.into()
         }
     })?;
-    let session = Session::open(&options(inputs, data))?;
-    let answer = session.store.run(&query, &[])?;
+    let answer = match server::endpoint(server)? {
+        Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
+        Some(endpoint) => server::query(&endpoint, &query, inputs)?,
+        None => Session::open(&options(inputs, data))?
+            .store
+            .run(&query, &[])?,
+    };
     let output = match format {
         Format::Table => OutputFormat::Table,
         Format::Csv => OutputFormat::Csv,
@@ -461,10 +494,18 @@ fn looks_like_update(text: &str) -> bool {
         .any(|word| upper.contains(word))
 }
 
+fn data_with_endpoint() -> CliError {
+    CliError::NotWithEndpoint {
+        flags: "--data with --endpoint",
+        reason: "the knowledge is read from the server (push the files there with afford push)",
+    }
+}
+
 fn run_export(
     out: &Path,
     data: &[std::path::PathBuf],
     graphs: &[Graph],
+    server: &args::EndpointArgs,
     inputs: &Inputs,
 ) -> Result<(), CliError> {
     let extension = if outputs::is_stdout(out) {
@@ -483,12 +524,16 @@ fn run_export(
             });
         }
     };
-    let session = Session::open(&options(inputs, data))?;
+    let store = match server::endpoint(server)? {
+        Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
+        Some(endpoint) => server::store_of(&endpoint, graphs, inputs)?,
+        None => Session::open(&options(inputs, data))?.store,
+    };
     let bytes = match format {
-        Some(format) => session.store.serialize(graphs, format)?,
+        Some(format) => store.serialize(graphs, format)?,
         None => {
             let mut triples =
-                afford::store::export::one_ontology_header(session.store.triples(graphs)?);
+                afford::store::export::one_ontology_header(store.triples(graphs)?);
             afford::store::sort_triples(&mut triples);
             afford::store::export::functional_syntax(&triples)
                 .map_err(|e| afford::error::OutputError::FunctionalSyntax {

@@ -6,6 +6,7 @@
 pub mod curve;
 pub mod difficulty;
 pub mod protocol;
+pub mod remote;
 pub mod setup;
 pub mod trials;
 pub mod world;
@@ -218,6 +219,8 @@ impl TrialRunner<'_> {
         } else {
             self.writer.reset(&self.store)?;
         }
+        // A store linked to a server learns into this trial's graphs there.
+        self.store.set_trial(trial);
         let mut record = TrialRecord {
             order: order.to_vec(),
             attempts: Vec::with_capacity(order.len()),
@@ -248,6 +251,8 @@ impl TrialRunner<'_> {
                     choice.grasp,
                     outcome,
                 )?;
+                // Linked to a server: the attempt and its rules' conclusions, as one update.
+                self.store.publish()?;
                 let recorded = looked_up.elapsed();
                 in_attempts += recorded + (looked_up - started);
                 let rules = self.writer.rules().saturating() - rules_before;

@@ -6,6 +6,7 @@
 pub mod clock;
 pub mod export;
 pub mod queries;
+pub mod remote;
 pub mod results;
 #[cfg(test)]
 mod transaction_tests;
@@ -99,6 +100,29 @@ pub enum StoreError {
         source_name: String,
         /// The cause.
         error: std::io::Error,
+    },
+    /// A SPARQL server failed or could not be reached: the request's URL and what happened (the
+    /// server's error body, on one line).
+    #[error("{url}: {message}")]
+    Remote {
+        /// The service's URL.
+        url: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A server's URL that cannot be used.
+    #[error("endpoint {url}: {message}")]
+    BadEndpoint {
+        /// The URL given.
+        url: String,
+        /// What was expected.
+        message: String,
+    },
+    /// A run identifier that cannot go into IRIs.
+    #[error("run identifier {run:?}: expected 1 to 64 letters, digits, '-' or '_'")]
+    BadRunId {
+        /// The identifier given.
+        run: String,
     },
     /// Serialising the store failed.
     #[error("{source_name}: cannot write: {error}")]
@@ -229,10 +253,12 @@ pub enum Answer {
     Graph(Vec<Triple>),
 }
 
-/// The engine's RDF store.
+/// The engine's RDF store: oxigraph in memory, optionally linked to a SPARQL server
+/// ([`remote::publish::Remote`]) that receives each attempt and, in a fleet, answers the queries.
 #[derive(Clone)]
 pub struct KnowledgeStore {
     store: Store,
+    remote: Option<std::sync::Arc<remote::publish::Remote>>,
 }
 
 impl Default for KnowledgeStore {
@@ -246,6 +272,35 @@ impl KnowledgeStore {
     pub fn new() -> Self {
         KnowledgeStore {
             store: Store::new().expect("an in-memory store always opens"),
+            remote: None,
+        }
+    }
+
+    /// This store linked to a server: its attempts are sent there ([`KnowledgeStore::publish`]),
+    /// and its queries read there when the link says so. Rules and updates stay local.
+    pub fn with_remote(mut self, remote: remote::publish::Remote) -> Self {
+        self.remote = Some(std::sync::Arc::new(remote));
+        self
+    }
+
+    /// The server this store is linked to, if any.
+    pub fn remote(&self) -> Option<&remote::publish::Remote> {
+        self.remote.as_deref()
+    }
+
+    /// The store now holds trial `trial` (its server graphs are that trial's).
+    pub fn set_trial(&self, trial: u64) {
+        if let Some(remote) = &self.remote {
+            remote.set_trial(trial);
+        }
+    }
+
+    /// Send what was learned and inferred since the last call to the linked server, as one
+    /// update (nothing without a link); the number of triples sent.
+    pub fn publish(&self) -> Result<usize, StoreError> {
+        match &self.remote {
+            Some(remote) => remote.publish(&self.store),
+            None => Ok(0),
         }
     }
 
@@ -331,6 +386,13 @@ impl KnowledgeStore {
 
     /// Run a query with some variables bound to terms (bound through oxigraph, never pasted).
     pub fn run(&self, query: &Query, bindings: &[(&str, Term)]) -> Result<Answer, StoreError> {
+        if let Some((remote, dataset)) = self
+            .remote
+            .as_ref()
+            .and_then(|r| Some((r, r.dataset()?)))
+        {
+            return remote.endpoint.query(query, bindings, &dataset);
+        }
         let mut bound = query.prepared.clone().on_store(&self.store);
         for (name, term) in bindings {
             bound = bound.substitute_variable(Variable::new_unchecked(*name), term.clone());

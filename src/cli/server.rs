@@ -1,0 +1,189 @@
+//! `--endpoint`: the commands that read or learn into a SPARQL 1.1 server, and `afford push`.
+
+use super::args::{EndpointArgs, Inputs};
+use super::error::CliError;
+use super::{options, print};
+use afford::approach::RunnerFactory;
+use afford::experiment::remote::RemoteRun;
+use afford::served;
+use afford::session::Session;
+use afford::store::remote::Endpoint;
+use afford::store::remote::publish::RunGraphs;
+use afford::store::{Answer, Graph, KnowledgeStore, Query};
+use oxigraph::model::NamedNode;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The SPARQL files a command without a session runs: as `Session::open` chooses them.
+fn query_source(inputs: &Inputs) -> afford::store::queries::QuerySource {
+    use afford::store::queries::QuerySource;
+    match &inputs.queries {
+        Some(folder) => QuerySource::from_folder(folder),
+        None if std::path::Path::new("queries").is_dir() && inputs.ontology.is_empty() => {
+            QuerySource::from_folder("queries")
+        }
+        None => QuerySource::embedded(),
+    }
+}
+
+/// The server named by the flags, if any.
+pub(super) fn endpoint(args: &EndpointArgs) -> Result<Option<Endpoint>, CliError> {
+    let Some(query) = &args.endpoint else {
+        return Ok(None);
+    };
+    Ok(Some(
+        Endpoint::new(
+            query,
+            args.update_endpoint.as_deref(),
+            args.store_endpoint.as_deref(),
+        )
+        .map_err(afford::Error::from)?,
+    ))
+}
+
+/// A run's identifier when none is given: the start time (seconds since 1970) and the process,
+/// so two processes never share one.
+pub(super) fn default_run_id() -> String {
+    let seconds = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    format!("{seconds}-{}", std::process::id())
+}
+
+/// Open an experiment's run on the server (checked to answer, the ontology put), before any
+/// work. With several approaches, each learns under its own run identifier (`<run>-<approach>`).
+pub(super) fn open_run(
+    server: &EndpointArgs,
+    run_id: Option<&str>,
+    session: &Session,
+) -> Result<Option<RemoteRun>, CliError> {
+    let Some(endpoint) = endpoint(server)? else {
+        return Ok(None);
+    };
+    let run = run_id.map_or_else(default_run_id, str::to_owned);
+    let factory = RunnerFactory {
+        documents: &session.documents,
+        queries: &session.queries,
+        oracle: &[],
+        approach: afford::approach::Approach::Random,
+        options: Default::default(),
+    };
+    Ok(Some(RemoteRun::open(endpoint, &run, &factory)?))
+}
+
+/// The run of one approach of several: its own graphs on the same server.
+pub(super) fn run_for(remote: &RemoteRun, approach: &str, several: bool) -> RemoteRun {
+    let run = if several {
+        format!("{}-{approach}", remote.graphs.run)
+    } else {
+        remote.graphs.run.clone()
+    };
+    RemoteRun {
+        endpoint: Arc::clone(&remote.endpoint),
+        graphs: RunGraphs { run },
+    }
+}
+
+/// `afford query --endpoint`: the query over the union of afford's graphs on the server.
+pub(super) fn query(endpoint: &Endpoint, query: &Query, inputs: &Inputs) -> Result<Answer, CliError> {
+    let queries = query_source(inputs);
+    let graphs = served::graphs(endpoint, &queries)?;
+    Ok(endpoint
+        .query(query, &[], &graphs)
+        .map_err(afford::Error::from)?)
+}
+
+/// `afford export --endpoint`: the server's graphs of the given kinds in a local store, each in
+/// its kind's graph, to be written as a local export is.
+pub(super) fn store_of(
+    endpoint: &Endpoint,
+    kinds: &[Graph],
+    inputs: &Inputs,
+) -> Result<KnowledgeStore, CliError> {
+    let queries = query_source(inputs);
+    let all = served::graphs(endpoint, &queries)?;
+    let store = KnowledgeStore::new();
+    for kind in kinds {
+        let triples = served::read_graphs(endpoint, &served::graphs_of(&all, &[*kind]))?;
+        store.insert_triples(&triples, *kind).map_err(afford::Error::from)?;
+    }
+    Ok(store)
+}
+
+/// `afford push FILES --endpoint URL`.
+pub(super) fn push(
+    files: &[PathBuf],
+    graph: Option<&str>,
+    server: &EndpointArgs,
+    inputs: &Inputs,
+) -> Result<(), CliError> {
+    let Some(endpoint) = endpoint(server)? else {
+        return Err(CliError::NoEndpoint { command: "push" });
+    };
+    let graph = graph
+        .map(|iri| {
+            NamedNode::new(iri).map_err(|e| CliError::BadGraph {
+                iri: iri.to_owned(),
+                message: e.to_string(),
+            })
+        })
+        .transpose()?;
+    let session = Session::open(&options(inputs, files))?;
+    let pushed = served::push(&session, &endpoint, graph.as_ref())?;
+    let mut out = String::new();
+    for (graph, triples) in &pushed.graphs {
+        out += &format!("{triples:>7} triples  {graph}\n");
+    }
+    print(out.as_bytes());
+    Ok(())
+}
+
+/// `experiment --robots N --endpoint URL`: the fleet's curve (named `<approach>-fleet<N>`), a
+/// line per position with the lone robot's mean beside it, and the lone robot's curve (in memory,
+/// the same seed: robot 1's stream).
+pub(super) fn fleet(
+    remote: &RemoteRun,
+    factory: &RunnerFactory,
+    robots: usize,
+    config: &afford::experiment::ExperimentConfig,
+    visits: &afford::experiment::Visits,
+    progress: &(dyn Fn() + Sync),
+) -> Result<
+    (
+        afford::experiment::ExperimentResult,
+        String,
+        (String, afford::experiment::curve::Curve),
+    ),
+    afford::Error,
+> {
+    let lone = afford::experiment::run_experiment(
+        config,
+        &visits.perceived,
+        visits.world(),
+        || factory.runner(),
+        progress,
+    )?;
+    let fleet = afford::experiment::remote::run_fleet(
+        config,
+        &visits.perceived,
+        visits.world(),
+        robots,
+        |robot| remote.runner(factory, Some(robot)),
+        progress,
+    )?;
+    let mut result = afford::experiment::ExperimentResult::from(fleet);
+    result.policy = format!("{}-fleet{robots}", lone.policy);
+    let mut lines = format!(
+        "{robots} robots learning into one graph per trial, beside the lone robot (in memory):\n\
+         position  fleet_mean  lone_mean\n"
+    );
+    for (shared, alone) in result.curve.points.iter().zip(&lone.curve.points) {
+        lines += &format!(
+            "{:>8}  {:>10.3}  {:>9.3}\n",
+            shared.position, shared.mean, alone.mean
+        );
+    }
+    lines.push('\n');
+    Ok((result, lines, (lone.policy, lone.curve)))
+}

@@ -1,0 +1,237 @@
+//! A run's knowledge on a server: each trial's own named graphs, learned IRIs that carry the run
+//! (and, in a fleet, the robot) so that nothing collides, and each attempt sent as one update.
+//!
+//! The rules run in the local in-memory store as they always do (so an experiment's results do
+//! not depend on the server); after each attempt, what the attempt added to the local learned
+//! and inferred graphs (its axioms and the rules' conclusions) is sent as ONE `INSERT DATA`
+//! request, which the server applies whole or not at all. Nothing is ever deleted on the server.
+
+use super::Endpoint;
+use crate::ontology::vocab::{ENTAILED_GRAPH, LEARNED, ONTOLOGY_GRAPH};
+use crate::store::{Graph, StoreError};
+use oxigraph::model::{
+    BlankNode, GraphName, GraphNameRef, NamedNode, NamedOrBlankNode, Quad, Term, Triple,
+};
+use oxigraph::store::Store;
+use std::collections::HashSet;
+use std::fmt::Write as _;
+use std::sync::{Arc, Mutex};
+
+/// Where the server's graphs of afford live: `https://w3id.org/afford/graph/…`.
+const GRAPH_BASE: &str = "https://w3id.org/afford/graph/";
+
+/// A run's identifier: letters, digits, `-` and `_` only, as it goes into IRIs.
+pub fn check_run_id(run: &str) -> Result<(), StoreError> {
+    if run.is_empty()
+        || run.len() > 64
+        || !run
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(StoreError::BadRunId {
+            run: run.to_owned(),
+        });
+    }
+    Ok(())
+}
+
+/// The named graphs of one run on a server.
+#[derive(Debug, Clone)]
+pub struct RunGraphs {
+    /// The run's identifier.
+    pub run: String,
+}
+
+impl RunGraphs {
+    /// Trial `trial`'s graph of learned knowledge (shared by a fleet's robots).
+    pub fn learned(&self, trial: u64) -> NamedNode {
+        NamedNode::new_unchecked(format!(
+            "{GRAPH_BASE}run/{}/trial/{trial:05}/learned",
+            self.run
+        ))
+    }
+
+    /// Trial `trial`'s graph of what the rules inferred.
+    pub fn inferred(&self, trial: u64) -> NamedNode {
+        NamedNode::new_unchecked(format!(
+            "{GRAPH_BASE}run/{}/trial/{trial:05}/inferred",
+            self.run
+        ))
+    }
+
+    /// What a policy reading the server reads in trial `trial`: the ontology, what it entails,
+    /// and the trial's learned and inferred graphs.
+    pub fn dataset(&self, trial: u64) -> Vec<NamedNode> {
+        vec![
+            NamedNode::new_unchecked(ONTOLOGY_GRAPH),
+            NamedNode::new_unchecked(ENTAILED_GRAPH),
+            self.learned(trial),
+            self.inferred(trial),
+        ]
+    }
+
+    /// The prefix a learned IRI gets on the server: `kb:<run>-t00003-` (and `r2-` in a fleet).
+    pub fn prefix(&self, trial: u64, robot: Option<usize>) -> String {
+        match robot {
+            Some(robot) => format!("{}-t{trial:05}-r{robot}-", self.run),
+            None => format!("{}-t{trial:05}-", self.run),
+        }
+    }
+}
+
+/// A local store's link to a server: where its attempts go and whether its queries read there.
+pub struct Remote {
+    /// The server.
+    pub endpoint: Arc<Endpoint>,
+    /// The run's graphs.
+    pub graphs: RunGraphs,
+    /// The robot, in a fleet (its IRIs carry it).
+    pub robot: Option<usize>,
+    /// Queries read the server (everyone's knowledge) rather than the local store.
+    pub reads_server: bool,
+    state: Mutex<State>,
+}
+
+#[derive(Default)]
+struct State {
+    trial: u64,
+    /// The local learned and inferred quads already on the server.
+    sent: HashSet<Quad>,
+}
+
+impl Remote {
+    /// A link for a fresh local store (nothing of it sent yet).
+    pub fn new(
+        endpoint: Arc<Endpoint>,
+        graphs: RunGraphs,
+        robot: Option<usize>,
+        reads_server: bool,
+    ) -> Self {
+        Remote {
+            endpoint,
+            graphs,
+            robot,
+            reads_server,
+            state: Mutex::new(State::default()),
+        }
+    }
+
+    /// The trial the store now holds.
+    pub fn set_trial(&self, trial: u64) {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        state.trial = trial;
+        state.sent.clear();
+    }
+
+    /// The graphs the store's queries read on the server, when they read there.
+    pub fn dataset(&self) -> Option<Vec<NamedNode>> {
+        let state = self.state.lock().expect("no thread panics holding it");
+        self.reads_server
+            .then(|| self.graphs.dataset(state.trial))
+    }
+
+    /// Send what the local learned and inferred graphs gained since the last call, as one
+    /// update; the number of triples sent. On an error nothing is counted as sent.
+    pub fn publish(&self, store: &Store) -> Result<usize, StoreError> {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        let trial = state.trial;
+        let prefix = self.graphs.prefix(trial, self.robot);
+        let mut new = Vec::new();
+        for graph in [Graph::Learned, Graph::Inferred] {
+            let node = graph.node();
+            for quad in
+                store.quads_for_pattern(None, None, None, Some(GraphNameRef::NamedNode(node.as_ref())))
+            {
+                let quad = quad?;
+                if !state.sent.contains(&quad) {
+                    new.push(quad);
+                }
+            }
+        }
+        if new.is_empty() {
+            return Ok(0);
+        }
+        let (learned, inferred) = (self.graphs.learned(trial), self.graphs.inferred(trial));
+        let mut text = String::from("INSERT DATA {\n");
+        for (graph, target) in [(Graph::Learned, &learned), (Graph::Inferred, &inferred)] {
+            let local = GraphName::NamedNode(graph.node());
+            let triples: Vec<Triple> = new
+                .iter()
+                .filter(|q| q.graph_name == local)
+                .map(|q| renamed(&Triple::from(q.clone()), &prefix))
+                .collect();
+            if triples.is_empty() {
+                continue;
+            }
+            let _ = writeln!(text, "GRAPH {target} {{");
+            for triple in &triples {
+                // Oxigraph's Display of a term is its N-Triples form, valid SPARQL: no text of
+                // ours or a user's is pasted unescaped.
+                let _ = writeln!(text, "{triple} .");
+            }
+            text.push_str("}\n");
+        }
+        text.push('}');
+        self.endpoint.update(&text)?;
+        let count = new.len();
+        state.sent.extend(new);
+        Ok(count)
+    }
+}
+
+/// A learned IRI (and a blank node's label) with the run's prefix, so that attempts and object
+/// types of different runs, trials and robots never share a name on the server.
+pub fn renamed(triple: &Triple, prefix: &str) -> Triple {
+    let node = |n: &NamedNode| match n.as_str().strip_prefix(LEARNED) {
+        Some(local) => NamedNode::new_unchecked(format!("{LEARNED}{prefix}{local}")),
+        None => n.clone(),
+    };
+    let blank = |b: &BlankNode| BlankNode::new_unchecked(format!("{prefix}{}", b.as_str()));
+    let subject = match &triple.subject {
+        NamedOrBlankNode::NamedNode(n) => NamedOrBlankNode::NamedNode(node(n)),
+        NamedOrBlankNode::BlankNode(b) => NamedOrBlankNode::BlankNode(blank(b)),
+    };
+    let object = match &triple.object {
+        Term::NamedNode(n) => Term::NamedNode(node(n)),
+        Term::BlankNode(b) => Term::BlankNode(blank(b)),
+        other => other.clone(),
+    };
+    Triple::new(subject, node(&triple.predicate), object)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn learned_names_carry_the_run_the_trial_and_the_robot() {
+        let graphs = RunGraphs {
+            run: "lab-1".to_owned(),
+        };
+        let triple = Triple::new(
+            NamedNode::new_unchecked(format!("{LEARNED}Attempt00001")),
+            NamedNode::new_unchecked("http://www.w3.org/2000/01/rdf-schema#subClassOf"),
+            BlankNode::new_unchecked("Attempt00001-region"),
+        );
+        let sent = renamed(&triple, &graphs.prefix(3, Some(2)));
+        assert_eq!(
+            sent.to_string(),
+            format!(
+                "<{LEARNED}lab-1-t00003-r2-Attempt00001> \
+                 <http://www.w3.org/2000/01/rdf-schema#subClassOf> _:lab-1-t00003-r2-Attempt00001-region"
+            )
+        );
+        assert_eq!(
+            graphs.learned(3).as_str(),
+            "https://w3id.org/afford/graph/run/lab-1/trial/00003/learned"
+        );
+    }
+
+    #[test]
+    fn run_ids_are_checked() {
+        assert!(check_run_id("2026-12-15_a").is_ok());
+        for bad in ["", "a b", "a/b", "a>b", "é"] {
+            assert!(check_run_id(bad).is_err(), "{bad}");
+        }
+    }
+}
