@@ -38,3 +38,5 @@ mod quality;
 mod verify;
 // Evidence as triples in saved knowledge, and its example query.
 mod evidence;
+// `--endpoint` against `oxigraph serve`: curves, fleets, concurrent runs, a killed server, push.
+mod endpoint;

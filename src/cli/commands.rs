@@ -384,7 +384,11 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             None => factory.runner(),
         };
         // A transfer also runs its test block alone, so twice the trials.
-        let runs = if transfer || args.robots.is_some() { 2 } else { 1 };
+        let runs = if transfer || args.robots.is_some() {
+            2
+        } else {
+            1
+        };
         let mut lone = None;
         let bar = progress_bar(args.trials * runs, approach.name());
         let started = std::time::Instant::now();

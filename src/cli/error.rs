@@ -148,7 +148,10 @@ impl fmt::Display for CliError {
                 "figures --check: {differ} committed curve(s) differ from what the code gives ({same} re-derived)"
             ),
             CliError::NoEndpoint { command } => {
-                write!(f, "{command}: expected --endpoint URL (a SPARQL 1.1 server's query URL)")
+                write!(
+                    f,
+                    "{command}: expected --endpoint URL (a SPARQL 1.1 server's query URL)"
+                )
             }
             CliError::BadGraph { iri, message } => {
                 write!(f, "--graph {iri}: expected an absolute IRI ({message})")

@@ -532,8 +532,7 @@ fn run_export(
     let bytes = match format {
         Some(format) => store.serialize(graphs, format)?,
         None => {
-            let mut triples =
-                afford::store::export::one_ontology_header(store.triples(graphs)?);
+            let mut triples = afford::store::export::one_ontology_header(store.triples(graphs)?);
             afford::store::sort_triples(&mut triples);
             afford::store::export::functional_syntax(&triples)
                 .map_err(|e| afford::error::OutputError::FunctionalSyntax {

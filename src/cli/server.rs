@@ -86,7 +86,11 @@ pub(super) fn run_for(remote: &RemoteRun, approach: &str, several: bool) -> Remo
 }
 
 /// `afford query --endpoint`: the query over the union of afford's graphs on the server.
-pub(super) fn query(endpoint: &Endpoint, query: &Query, inputs: &Inputs) -> Result<Answer, CliError> {
+pub(super) fn query(
+    endpoint: &Endpoint,
+    query: &Query,
+    inputs: &Inputs,
+) -> Result<Answer, CliError> {
     let queries = query_source(inputs);
     let graphs = served::graphs(endpoint, &queries)?;
     Ok(endpoint
@@ -106,7 +110,9 @@ pub(super) fn store_of(
     let store = KnowledgeStore::new();
     for kind in kinds {
         let triples = served::read_graphs(endpoint, &served::graphs_of(&all, &[*kind]))?;
-        store.insert_triples(&triples, *kind).map_err(afford::Error::from)?;
+        store
+            .insert_triples(&triples, *kind)
+            .map_err(afford::Error::from)?;
     }
     Ok(store)
 }

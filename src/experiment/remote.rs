@@ -136,8 +136,11 @@ where
                         if stop.load(Ordering::SeqCst) {
                             break;
                         }
-                        let Some(runner) = runner.as_mut() else { continue };
-                        match runner.run(perceived, world, order, config.cap, (seed, trial as u64)) {
+                        let Some(runner) = runner.as_mut() else {
+                            continue;
+                        };
+                        match runner.run(perceived, world, order, config.cap, (seed, trial as u64))
+                        {
                             Ok(record) => records.push(record),
                             Err(error) => {
                                 stop.store(true, Ordering::SeqCst);

@@ -386,10 +386,7 @@ impl KnowledgeStore {
 
     /// Run a query with some variables bound to terms (bound through oxigraph, never pasted).
     pub fn run(&self, query: &Query, bindings: &[(&str, Term)]) -> Result<Answer, StoreError> {
-        if let Some((remote, dataset)) = self
-            .remote
-            .as_ref()
-            .and_then(|r| Some((r, r.dataset()?)))
+        if let Some((remote, dataset)) = self.remote.as_ref().and_then(|r| Some((r, r.dataset()?)))
         {
             return remote.endpoint.query(query, bindings, &dataset);
         }

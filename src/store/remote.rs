@@ -52,11 +52,7 @@ enum Retry {
 
 impl Endpoint {
     /// The services at `query`, with the update and Graph Store services given or derived.
-    pub fn new(
-        query: &str,
-        update: Option<&str>,
-        store: Option<&str>,
-    ) -> Result<Self, StoreError> {
+    pub fn new(query: &str, update: Option<&str>, store: Option<&str>) -> Result<Self, StoreError> {
         for url in [Some(query), update, store].into_iter().flatten() {
             check_url(url)?;
         }
@@ -157,8 +153,7 @@ impl Endpoint {
                 .header(header::CONTENT_TYPE, "application/sparql-update")
                 .body(Body::from(text.to_owned()))
         };
-        self.send(&self.update, request, Retry::Refused)
-            .map(|_| ())
+        self.send(&self.update, request, Retry::Refused).map(|_| ())
     }
 
     /// Replace a named graph with these triples (Graph Store Protocol PUT).
@@ -332,7 +327,9 @@ mod tests {
         let fuseki = Endpoint::new("http://lab:3030/kb", None, None).unwrap();
         assert_eq!(fuseki.update, "http://lab:3030/kb");
         assert_eq!(
-            fuseki.graph_url(&NamedNode::new_unchecked("https://w3id.org/afford/graph/a b")),
+            fuseki.graph_url(&NamedNode::new_unchecked(
+                "https://w3id.org/afford/graph/a b"
+            )),
             "http://lab:3030/kb?graph=https%3A%2F%2Fw3id.org%2Fafford%2Fgraph%2Fa+b"
         );
     }

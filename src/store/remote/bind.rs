@@ -203,6 +203,9 @@ mod tests {
         let text = bound_text(&query, &[("x", sly)]).unwrap();
         // Still one query that parses, with the value as one literal.
         let reparsed = spargebra::SparqlParser::new().parse_query(&text).unwrap();
-        assert!(reparsed.to_string().contains(r#""\" } ; DROP ALL ; #""#), "{text}");
+        assert!(
+            reparsed.to_string().contains(r#""\" } ; DROP ALL ; #""#),
+            "{text}"
+        );
     }
 }

@@ -126,8 +126,7 @@ impl Remote {
     /// The graphs the store's queries read on the server, when they read there.
     pub fn dataset(&self) -> Option<Vec<NamedNode>> {
         let state = self.state.lock().expect("no thread panics holding it");
-        self.reads_server
-            .then(|| self.graphs.dataset(state.trial))
+        self.reads_server.then(|| self.graphs.dataset(state.trial))
     }
 
     /// Send what the local learned and inferred graphs gained since the last call, as one
@@ -139,9 +138,12 @@ impl Remote {
         let mut new = Vec::new();
         for graph in [Graph::Learned, Graph::Inferred] {
             let node = graph.node();
-            for quad in
-                store.quads_for_pattern(None, None, None, Some(GraphNameRef::NamedNode(node.as_ref())))
-            {
+            for quad in store.quads_for_pattern(
+                None,
+                None,
+                None,
+                Some(GraphNameRef::NamedNode(node.as_ref())),
+            ) {
                 let quad = quad?;
                 if !state.sent.contains(&quad) {
                     new.push(quad);
