@@ -1,6 +1,7 @@
 //! `--endpoint` against a real SPARQL 1.1 server: `oxigraph serve` (pip install oxigraph) on
 //! 127.0.0.1, a free port and a temporary location, stopped by its process id. Without
-//! `oxigraph` on PATH each test prints why and passes (CI installs it: .ci/run).
+//! `oxigraph` on PATH each test prints why and passes, unless AFFORD_REQUIRE_OXIGRAPH is set
+//! (.ci/run installs it and sets it, so that in CI they run).
 
 use super::util::{Outputs, afford, curve_rows};
 use std::net::{TcpListener, TcpStream};
@@ -23,6 +24,10 @@ fn oxigraph_found() -> bool {
         .status()
         .is_ok_and(|s| s.success());
     if !found {
+        assert!(
+            std::env::var_os("AFFORD_REQUIRE_OXIGRAPH").is_none(),
+            "AFFORD_REQUIRE_OXIGRAPH is set but `oxigraph` is not on PATH"
+        );
         eprintln!("SKIP: `oxigraph` is not on PATH (pip install oxigraph); endpoint test not run");
     }
     found

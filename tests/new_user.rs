@@ -334,7 +334,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
         rule.join("70_diagnosis.ru"),
     )
     .unwrap();
-    let expected = "afford: mine/rule: a folder afford does not read: expected catalogue/, entailment/, evidence/, examples/, policy/, rules/, thompson/, voting/ (did you mean rules/?)";
+    let expected = "afford: mine/rule: a folder afford does not read: expected catalogue/, entailment/, evidence/, examples/, policy/, remote/, rules/, thompson/, voting/ (did you mean rules/?)";
     assert_bad_input(
         &run(
             dir.path(),
