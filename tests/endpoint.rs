@@ -415,6 +415,19 @@ fn a_pushed_knowledge_base_answers_as_the_file_does() {
         };
         assert_eq!(sorted(&local.stdout), sorted(&remote.stdout), "{query}");
     }
+    // vote and explain read the server's knowledge as they read the file.
+    for command in ["vote", "explain"] {
+        let local = afford(&[command, "--object", "coke-small", "--data", &kb]);
+        let remote = afford(&[
+            command,
+            "--object",
+            "coke-small",
+            "--endpoint",
+            &server.url(),
+        ]);
+        assert_eq!(local.status, 0, "{}", local.stderr);
+        assert_eq!(local.stdout, remote.stdout, "{command}: {}", remote.stderr);
+    }
     // A server's error status and body reach the user.
     let wrong = format!("http://127.0.0.1:{}/nothing/query", server.port);
     let run = afford(&["query", "-e", "ASK {}", "--endpoint", &wrong]);

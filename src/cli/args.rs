@@ -207,6 +207,8 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
         format: ReportFormat,
         #[command(flatten)]
+        server: EndpointArgs,
+        #[command(flatten)]
         inputs: Inputs,
     },
     /// Why a policy picks its grasp for an object: the ontology's chain of sets, or the votes.
@@ -231,6 +233,8 @@ pub enum Command {
         /// Take the object from an outcome table's objects (`shape-size`) instead of the catalogue.
         #[arg(long, value_name = "FILE.csv")]
         outcomes: Option<PathBuf>,
+        #[command(flatten)]
+        server: EndpointArgs,
         #[command(flatten)]
         inputs: Inputs,
     },

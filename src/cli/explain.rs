@@ -3,17 +3,16 @@
 
 use super::args::{Inputs, VotingArgs};
 use super::commands::policy_options;
-use super::{options, print, worlds};
+use super::{print, worlds};
 use afford::Error;
-use afford::session::Session;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What `explain` was asked.
 pub struct ExplainArgs<'a> {
     pub object: &'a str,
-    pub data: &'a [PathBuf],
+    pub knowledge: super::server::Knowledge<'a>,
     pub approach: super::args::ExplainApproach,
     pub voting: &'a VotingArgs,
     pub seed: u64,
@@ -24,7 +23,7 @@ pub struct ExplainArgs<'a> {
 pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
     let ExplainArgs {
         object,
-        data,
+        knowledge,
         approach,
         voting,
         seed,
@@ -39,7 +38,7 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
     use afford::policy::ontology::OntologyPolicy;
     use afford::policy::voting::VotingPolicy;
     use serde_json::json;
-    let session = Session::open(&options(inputs, data))?;
+    let session = knowledge.open(inputs)?;
     let object_view = &worlds::perceived_object(&session, outcomes, object)?;
     let names = |grasps: &mut dyn Iterator<Item = &Grasp>| -> Vec<String> {
         grasps.map(|g| g.to_string()).collect()

@@ -10,7 +10,7 @@ use afford::session::Session;
 use afford::simulation;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub fn simulate(
     object: &str,
@@ -124,7 +124,7 @@ pub fn simulate(
 
 pub fn vote(
     object: &str,
-    data: &[PathBuf],
+    knowledge: super::server::Knowledge,
     voting: &VotingArgs,
     seed: u64,
     outcomes: Option<&Path>,
@@ -134,7 +134,7 @@ pub fn vote(
     use afford::policy::voting::{VotingPolicy, vote_table_text};
     use afford::policy::{Perceived, Situation};
     let voting_options = super::commands::policy_options(false, voting)?;
-    let session = Session::open(&options(inputs, data))?;
+    let session = knowledge.open(inputs)?;
     let perceived: &Perceived = &worlds::perceived_object(&session, outcomes, object)?;
     let policy = VotingPolicy::new(
         &session.queries,

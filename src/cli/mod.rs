@@ -8,7 +8,7 @@ mod inspect;
 mod objects;
 mod outputs;
 mod records;
-mod server;
+pub(crate) mod server;
 mod trust;
 mod visit;
 mod worlds;
@@ -160,10 +160,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             seed,
             outcomes,
             format,
+            server,
             inputs,
         } => inspect::vote(
             &objects::object_id(&object),
-            &data,
+            server::Knowledge {
+                data: &data,
+                server: &server,
+            },
             &voting,
             seed,
             outcomes.as_deref(),
@@ -179,11 +183,15 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             seed,
             format,
             outcomes,
+            server,
             inputs,
         } => explain::explain(
             explain::ExplainArgs {
                 object: &objects::object_id(&object),
-                data: &data,
+                knowledge: server::Knowledge {
+                    data: &data,
+                    server: &server,
+                },
                 approach,
                 voting: &voting,
                 seed,

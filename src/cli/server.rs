@@ -193,3 +193,31 @@ pub(super) fn fleet(
     lines.push('\n');
     Ok((result, lines, (lone.policy, lone.curve)))
 }
+
+/// The knowledge a command reads: files, and (with `--endpoint`) every learned and inferred graph
+/// of afford's on a server, in the session's learned and inferred graphs.
+pub(crate) struct Knowledge<'a> {
+    /// Knowledge-base files.
+    pub data: &'a [PathBuf],
+    /// The server, if any.
+    pub server: &'a EndpointArgs,
+}
+
+impl Knowledge<'_> {
+    /// Open the session over the files, then add the server's knowledge.
+    pub(crate) fn open(&self, inputs: &Inputs) -> Result<Session, afford::Error> {
+        let session = Session::open(&options(inputs, self.data))?;
+        let endpoint = match endpoint(self.server) {
+            Ok(Some(endpoint)) => endpoint,
+            Ok(None) => return Ok(session),
+            Err(CliError::Library(error)) => return Err(error),
+            Err(other) => unreachable!("endpoint() fails only with the library's error: {other}"),
+        };
+        let all = served::graphs(&endpoint, &session.queries)?;
+        for kind in [Graph::Learned, Graph::Inferred] {
+            let triples = served::read_graphs(&endpoint, &served::graphs_of(&all, &[kind]))?;
+            session.store.insert_triples(&triples, kind)?;
+        }
+        Ok(session)
+    }
+}

@@ -97,6 +97,9 @@ struct State {
     trial: u64,
     /// The local learned and inferred quads already on the server.
     sent: HashSet<Quad>,
+    /// Their blank nodes: a server gives each update's blank nodes fresh names, so a later
+    /// triple that named one of them would lose its link (refused rather than sent wrong).
+    blanks: HashSet<BlankNode>,
 }
 
 impl Remote {
@@ -121,6 +124,7 @@ impl Remote {
         let mut state = self.state.lock().expect("no thread panics holding it");
         state.trial = trial;
         state.sent.clear();
+        state.blanks.clear();
     }
 
     /// The graphs the store's queries read on the server, when they read there.
@@ -153,6 +157,18 @@ impl Remote {
         if new.is_empty() {
             return Ok(0);
         }
+        if let Some(quad) = new
+            .iter()
+            .find(|q| blank_nodes(q).any(|b| state.blanks.contains(b)))
+        {
+            return Err(StoreError::Remote {
+                url: self.endpoint.update.clone(),
+                message: format!(
+                    "cannot send {quad}: it names a blank node sent by an earlier update, which \
+                     the server renamed"
+                ),
+            });
+        }
         let (learned, inferred) = (self.graphs.learned(trial), self.graphs.inferred(trial));
         let mut text = String::from("INSERT DATA {\n");
         for (graph, target) in [(Graph::Learned, &learned), (Graph::Inferred, &inferred)] {
@@ -176,9 +192,23 @@ impl Remote {
         text.push('}');
         self.endpoint.update(&text)?;
         let count = new.len();
+        let blanks: Vec<BlankNode> = new.iter().flat_map(blank_nodes).cloned().collect();
+        state.blanks.extend(blanks);
         state.sent.extend(new);
         Ok(count)
     }
+}
+
+fn blank_nodes(quad: &Quad) -> impl Iterator<Item = &BlankNode> {
+    let subject = match &quad.subject {
+        NamedOrBlankNode::BlankNode(b) => Some(b),
+        NamedOrBlankNode::NamedNode(_) => None,
+    };
+    let object = match &quad.object {
+        Term::BlankNode(b) => Some(b),
+        _ => None,
+    };
+    subject.into_iter().chain(object)
 }
 
 /// A learned IRI (and a blank node's label) with the run's prefix, so that attempts and object
