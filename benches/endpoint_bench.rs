@@ -1,14 +1,15 @@
 //! Attempts per second of 1, 2 and 4 robots learning at once into `oxigraph serve` over loopback,
 //! beside the same robots in memory: `cargo bench --bench endpoint_bench` (needs `oxigraph` on
 //! PATH: pip install oxigraph). Each robot is an `afford experiment --threads 1` process (the
-//! release binary); attempts are counted from each curve (mean × trials, summed over positions)
-//! and divided by the wall time from the first start to the last exit.
+//! release binary), all started at once; a robot's rate is its attempts (from its curve: mean ×
+//! trials, summed over positions) over the seconds its trials took (the time it prints, which
+//! leaves out opening the ontology and simulating the world), and the figure is their sum.
 
 use std::net::{TcpListener, TcpStream};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-const TRIALS: &str = "40";
+const TRIALS: &str = "100";
 
 fn attempts(csv: &str) -> f64 {
     csv.lines()
@@ -21,9 +22,18 @@ fn attempts(csv: &str) -> f64 {
         .round()
 }
 
-/// `robots` processes at once; (attempts, seconds).
-fn run(robots: usize, endpoint: Option<&str>, dir: &std::path::Path, tag: &str) -> (f64, f64) {
-    let started = Instant::now();
+/// The seconds a run's trials took: the last figure of its `mean over positions …· 2.66 s` line.
+fn seconds(stdout: &str) -> f64 {
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("mean over positions"))
+        .expect("the curve's summary line");
+    let text = line.rsplit(" · ").next().unwrap().trim_end_matches(" s");
+    text.parse().unwrap()
+}
+
+/// `robots` processes at once; the sum of their attempts per second.
+fn run(robots: usize, endpoint: Option<&str>, dir: &std::path::Path, tag: &str) -> f64 {
     let children: Vec<_> = (0..robots)
         .map(|robot| {
             let out = dir.join(format!("{tag}-{robot}.csv"));
@@ -39,7 +49,7 @@ fn run(robots: usize, endpoint: Option<&str>, dir: &std::path::Path, tag: &str) 
                 ])
                 .arg(&out)
                 .current_dir(env!("CARGO_MANIFEST_DIR"))
-                .stdout(Stdio::null())
+                .stdout(Stdio::piped())
                 .stderr(Stdio::null());
             if let Some(url) = endpoint {
                 command.args(["--endpoint", url, "--run-id", &format!("{tag}-{robot}")]);
@@ -47,12 +57,14 @@ fn run(robots: usize, endpoint: Option<&str>, dir: &std::path::Path, tag: &str) 
             (out, command.spawn().expect("afford runs"))
         })
         .collect();
-    let mut total = 0.0;
-    for (out, mut child) in children {
-        assert!(child.wait().unwrap().success(), "a robot failed");
-        total += attempts(&std::fs::read_to_string(out).unwrap());
+    let mut rate = 0.0;
+    for (out, child) in children {
+        let output = child.wait_with_output().unwrap();
+        assert!(output.status.success(), "a robot failed");
+        let took = seconds(&String::from_utf8_lossy(&output.stdout));
+        rate += attempts(&std::fs::read_to_string(out).unwrap()) / took;
     }
-    (total, started.elapsed().as_secs_f64())
+    rate
 }
 
 fn main() {
@@ -80,9 +92,9 @@ fn main() {
     let url = format!("http://127.0.0.1:{port}/query");
     println!("robots  in-memory attempts/s  oxigraph serve attempts/s  ({TRIALS} trials each)");
     for robots in [1, 2, 4] {
-        let (a, s) = run(robots, None, dir.path(), &format!("memory{robots}"));
-        let (b, t) = run(robots, Some(&url), dir.path(), &format!("server{robots}"));
-        println!("{robots:>6}  {:>20.0}  {:>25.0}", a / s, b / t);
+        let memory = run(robots, None, dir.path(), &format!("memory{robots}"));
+        let server = run(robots, Some(&url), dir.path(), &format!("server{robots}"));
+        println!("{robots:>6}  {memory:>20.0}  {server:>25.0}");
     }
     let _ = server.kill();
     let _ = server.wait();
