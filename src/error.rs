@@ -99,6 +99,7 @@ impl Error {
                     | StoreError::UnexpectedResult { .. }
                     | StoreError::BadEndpoint { .. }
                     | StoreError::BadRunId { .. }
+                    | StoreError::RunExists { .. }
             ),
         }
     }

@@ -205,6 +205,14 @@ fn the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server() {
     );
     let held: usize = graphs.iter().map(|(_, a, _)| a).sum();
     assert_eq!(held, counted(&remote));
+    // A run identifier already on the server is refused before any work.
+    let again = outputs.path("again.csv");
+    let args = experiment(&server.url(), "same", "20", &again, &[]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let run = afford(&args);
+    assert_eq!(run.status, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("already holds"), "{}", run.stderr);
+    assert!(!std::path::Path::new(&again).exists());
 }
 
 #[test]

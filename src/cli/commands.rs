@@ -339,6 +339,16 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     }
     // The server is asked before any work: one that is down is reported at once.
     let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
+    // Each approach's run, checked to be new on the server, also before any work.
+    let remotes: Vec<Option<afford::experiment::remote::RemoteRun>> = match &remote {
+        Some(remote) => args
+            .approaches
+            .iter()
+            .map(|a| super::server::run_for(remote, approach_of(*a).name(), several, &session))
+            .map(|r| r.map(Some))
+            .collect::<Result<_, _>>()?,
+        None => Vec::new(),
+    };
     let hand = session.hands.select(args.hand.as_deref())?;
     let options = PolicyOptions {
         switch: args.hybrid.switch,
@@ -373,12 +383,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     };
     let mut curves = Vec::new();
     let mut seconds = Vec::new();
-    for approach_arg in &args.approaches {
+    for (index, approach_arg) in args.approaches.iter().enumerate() {
         let approach = approach_of(*approach_arg);
         let factory = factory(approach);
-        let remote = remote
-            .as_ref()
-            .map(|r| super::server::run_for(r, approach.name(), several));
+        let remote = remotes.get(index).cloned().flatten();
         let make_runner = || match &remote {
             Some(remote) => remote.runner(&factory, None),
             None => factory.runner(),

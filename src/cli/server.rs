@@ -8,11 +8,9 @@ use afford::experiment::remote::RemoteRun;
 use afford::served;
 use afford::session::Session;
 use afford::store::remote::Endpoint;
-use afford::store::remote::publish::RunGraphs;
 use afford::store::{Answer, Graph, KnowledgeStore, Query};
 use oxigraph::model::NamedNode;
 use std::path::PathBuf;
-use std::sync::Arc;
 
 /// The SPARQL files a command without a session runs: as `Session::open` chooses them.
 fn query_source(inputs: &Inputs) -> afford::store::queries::QuerySource {
@@ -72,17 +70,19 @@ pub(super) fn open_run(
     Ok(Some(RemoteRun::open(endpoint, &run, &factory)?))
 }
 
-/// The run of one approach of several: its own graphs on the same server.
-pub(super) fn run_for(remote: &RemoteRun, approach: &str, several: bool) -> RemoteRun {
+/// The run of one approach (of several: `<run>-<approach>`), checked to be new on the server.
+pub(super) fn run_for(
+    remote: &RemoteRun,
+    approach: &str,
+    several: bool,
+    session: &Session,
+) -> Result<RemoteRun, afford::Error> {
     let run = if several {
         format!("{}-{approach}", remote.graphs.run)
     } else {
         remote.graphs.run.clone()
     };
-    RemoteRun {
-        endpoint: Arc::clone(&remote.endpoint),
-        graphs: RunGraphs { run },
-    }
+    remote.for_run(&run, &session.queries)
 }
 
 /// `afford query --endpoint`: the query over the union of afford's graphs on the server.

@@ -15,9 +15,11 @@ use super::{
 use crate::approach::RunnerFactory;
 use crate::error::Error;
 use crate::policy::Perceived;
+use crate::store::queries::QuerySource;
 use crate::store::remote::Endpoint;
 use crate::store::remote::publish::{Remote, RunGraphs, check_run_id};
-use crate::store::{Graph, KnowledgeStore};
+use crate::store::{Answer, Graph, KnowledgeStore, StoreError};
+use oxigraph::model::{Literal, Term};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Barrier};
 
@@ -34,6 +36,7 @@ pub fn robot_seed(seed: u64, robot: usize) -> u64 {
 }
 
 /// A run on a server: checked to answer, the ontology and what it entails put in their graphs.
+#[derive(Clone)]
 pub struct RemoteRun {
     /// The server.
     pub endpoint: Arc<Endpoint>,
@@ -59,6 +62,27 @@ impl RemoteRun {
             graphs: RunGraphs {
                 run: run.to_owned(),
             },
+        })
+    }
+
+    /// The same server and ontology under another run identifier, checked first to be new there
+    /// (queries/remote/run_exists.rq): a run's graphs hold that run's attempts only.
+    pub fn for_run(&self, run: &str, queries: &QuerySource) -> Result<RemoteRun, Error> {
+        check_run_id(run)?;
+        let graphs = RunGraphs {
+            run: run.to_owned(),
+        };
+        let prefix: Term = Literal::new_simple_literal(graphs.prefix_of_graphs()).into();
+        let exists = queries.query("remote/run_exists.rq")?;
+        if let Answer::Boolean(true) = self.endpoint.query(&exists, &[("prefix", prefix)], &[])? {
+            return Err(StoreError::RunExists {
+                run: run.to_owned(),
+            }
+            .into());
+        }
+        Ok(RemoteRun {
+            endpoint: Arc::clone(&self.endpoint),
+            graphs,
         })
     }
 

@@ -124,6 +124,14 @@ pub enum StoreError {
         /// The identifier given.
         run: String,
     },
+    /// A run identifier whose graphs a server already holds.
+    #[error(
+        "run identifier {run:?}: the server already holds this run's graphs (expected a new identifier)"
+    )]
+    RunExists {
+        /// The identifier given.
+        run: String,
+    },
     /// Serialising the store failed.
     #[error("{source_name}: cannot write: {error}")]
     Io {

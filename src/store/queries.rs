@@ -38,6 +38,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "remote/alive.rq",
     "remote/graphs.rq",
     "remote/attempts.rq",
+    "remote/run_exists.rq",
     "entailment/10_class_membership.ru",
     "entailment/20_inverse_of.ru",
     "rules/10_object_type_index.ru",

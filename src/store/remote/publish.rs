@@ -43,6 +43,11 @@ pub struct RunGraphs {
 }
 
 impl RunGraphs {
+    /// The start every graph of the run's shares.
+    pub fn prefix_of_graphs(&self) -> String {
+        format!("{GRAPH_BASE}run/{}/", self.run)
+    }
+
     /// Trial `trial`'s graph of learned knowledge (shared by a fleet's robots).
     pub fn learned(&self, trial: u64) -> NamedNode {
         NamedNode::new_unchecked(format!(
