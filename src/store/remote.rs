@@ -268,10 +268,12 @@ impl Endpoint {
                 } else {
                     String::new()
                 };
-                let what = if error.kind() == ErrorKind::ConnectionRefused {
-                    "cannot connect (is the server running?)"
-                } else {
-                    "request failed"
+                let what = match error.kind() {
+                    ErrorKind::ConnectionRefused => "cannot connect (is the server running?)",
+                    ErrorKind::WouldBlock | ErrorKind::TimedOut => {
+                        "no answer within the timeout of 30 s"
+                    }
+                    _ => "request failed",
                 };
                 return Err(remote(format!("{what}: {error}{after}")));
             }
