@@ -340,15 +340,12 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     // The server is asked before any work: one that is down is reported at once.
     let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
     // Each approach's run, checked to be new on the server, also before any work.
-    let remotes: Vec<Option<afford::experiment::remote::RemoteRun>> = match &remote {
-        Some(remote) => args
-            .approaches
-            .iter()
-            .map(|a| super::server::run_for(remote, approach_of(*a).name(), several, &session))
-            .map(|r| r.map(Some))
-            .collect::<Result<_, _>>()?,
-        None => Vec::new(),
-    };
+    let names: Vec<&str> = args
+        .approaches
+        .iter()
+        .map(|a| approach_of(*a).name())
+        .collect();
+    let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
     let hand = session.hands.select(args.hand.as_deref())?;
     let options = PolicyOptions {
         switch: args.hybrid.switch,

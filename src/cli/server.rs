@@ -70,8 +70,24 @@ pub(super) fn open_run(
     Ok(Some(RemoteRun::open(endpoint, &run, &factory)?))
 }
 
+/// Each approach's run (none without a server), checked to be new on the server.
+pub(super) fn runs(
+    remote: Option<&RemoteRun>,
+    approaches: &[&str],
+    session: &Session,
+) -> Result<Vec<Option<RemoteRun>>, afford::Error> {
+    let Some(remote) = remote else {
+        return Ok(Vec::new());
+    };
+    let several = approaches.len() > 1;
+    approaches
+        .iter()
+        .map(|name| run_for(remote, name, several, session).map(Some))
+        .collect()
+}
+
 /// The run of one approach (of several: `<run>-<approach>`), checked to be new on the server.
-pub(super) fn run_for(
+fn run_for(
     remote: &RemoteRun,
     approach: &str,
     several: bool,
