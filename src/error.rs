@@ -97,6 +97,9 @@ impl Error {
                     | StoreError::Read { .. }
                     | StoreError::Io { .. }
                     | StoreError::UnexpectedResult { .. }
+                    | StoreError::BadEndpoint { .. }
+                    | StoreError::BadRunId { .. }
+                    | StoreError::RunExists { .. }
             ),
         }
     }

@@ -40,3 +40,5 @@ mod verify;
 mod disagree;
 // Evidence as triples in saved knowledge, and its example query.
 mod evidence;
+// `--endpoint` against `oxigraph serve`: curves, fleets, concurrent runs, a killed server, push.
+mod endpoint;
