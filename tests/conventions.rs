@@ -2,43 +2,26 @@
 //! (issue 14, items 10 and 11, and the numbers of item 8), run from a folder outside the
 //! repository.
 
-use crate::util::{Run, afford_in, assert_bad_input};
-use std::path::Path;
-
-fn outside() -> tempfile::TempDir {
-    tempfile::tempdir().unwrap()
-}
-
-fn run(dir: &Path, args: &[&str]) -> Run {
-    afford_in(dir, args)
-}
-
-fn ok(run: &Run) {
-    assert_eq!(
-        run.status, 0,
-        "stdout:\n{}\nstderr:\n{}",
-        run.stdout, run.stderr
-    );
-}
+use crate::util::{afford_in, assert_bad_input, ok, outside};
 
 #[test]
 fn completions_man_page_and_version_with_the_commit() {
     let dir = outside();
-    let bash = run(dir.path(), &["completions", "bash"]);
+    let bash = afford_in(dir.path(), &["completions", "bash"]);
     ok(&bash);
     assert!(bash.stdout.contains("_afford()"), "{}", &bash.stdout[..200]);
     assert!(
         bash.stdout.contains("experiment"),
         "completions name the commands"
     );
-    let zsh = run(dir.path(), &["completions", "zsh"]);
+    let zsh = afford_in(dir.path(), &["completions", "zsh"]);
     ok(&zsh);
     assert!(
         zsh.stdout.starts_with("#compdef afford"),
         "{}",
         &zsh.stdout[..80]
     );
-    let man = run(dir.path(), &["man"]);
+    let man = afford_in(dir.path(), &["man"]);
     ok(&man);
     assert!(
         man.stdout.starts_with(".ie") || man.stdout.contains(".TH afford"),
@@ -46,7 +29,7 @@ fn completions_man_page_and_version_with_the_commit() {
         &man.stdout[..200]
     );
     assert!(man.stdout.contains("experiment"));
-    let version = run(dir.path(), &["--version"]);
+    let version = afford_in(dir.path(), &["--version"]);
     ok(&version);
     let line = version.stdout.trim();
     let commit = line
@@ -71,7 +54,7 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
         "--force",
         "large",
     ];
-    let csv = run(dir.path(), &[&simulate[..], &["--format", "csv"]].concat());
+    let csv = afford_in(dir.path(), &[&simulate[..], &["--format", "csv"]].concat());
     ok(&csv);
     assert!(
         csv.stdout
@@ -80,13 +63,13 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
         csv.stdout
     );
     assert_eq!(csv.stdout.lines().count(), 2);
-    let json = run(dir.path(), &[&simulate[..], &["--format", "json"]].concat());
+    let json = afford_in(dir.path(), &[&simulate[..], &["--format", "json"]].concat());
     ok(&json);
     let episode: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
     assert_eq!(episode["outcome"], "success");
     assert_eq!(episode["region"], "middle");
 
-    let vote = run(
+    let vote = afford_in(
         dir.path(),
         &["vote", "--object", "coke-small", "--format", "json"],
     );
@@ -100,7 +83,7 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
         .filter(|g| g["chosen"] == true)
         .collect();
     assert_eq!(chosen.len(), 1);
-    let csv = run(
+    let csv = afford_in(
         dir.path(),
         &["vote", "--object", "coke-small", "--format", "csv"],
     );
@@ -113,12 +96,12 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
     );
     assert_eq!(csv.stdout.lines().count(), 17);
 
-    let dataset = run(dir.path(), &["dataset", "--format", "json"]);
+    let dataset = afford_in(dir.path(), &["dataset", "--format", "json"]);
     ok(&dataset);
     let objects: serde_json::Value = serde_json::from_str(&dataset.stdout).unwrap();
     assert_eq!(objects.as_array().unwrap().len(), 9);
     assert!(objects[0]["random_attempts"].is_number());
-    let dataset = run(dir.path(), &["dataset", "--format", "csv"]);
+    let dataset = afford_in(dir.path(), &["dataset", "--format", "csv"]);
     ok(&dataset);
     assert!(
         dataset
@@ -127,14 +110,14 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
     );
 
     let args = ["experiment", "--approach", "random,oracle", "--trials", "3"];
-    let csv = run(dir.path(), &[&args[..], &["--format", "csv"]].concat());
+    let csv = afford_in(dir.path(), &[&args[..], &["--format", "csv"]].concat());
     ok(&csv);
     assert!(
         csv.stdout
             .starts_with("position,mean_attempts,ci95_low,ci95_high,trials,cap_hits,approach\n")
     );
     assert_eq!(csv.stdout.lines().count(), 1 + 2 * 9, "{}", csv.stdout);
-    let json = run(dir.path(), &[&args[..], &["--format", "json"]].concat());
+    let json = afford_in(dir.path(), &[&args[..], &["--format", "json"]].concat());
     ok(&json);
     let curves: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
     assert_eq!(curves[1]["approach"], "oracle");
@@ -146,7 +129,7 @@ fn format_csv_and_json_on_vote_simulate_dataset_and_experiment() {
 fn one_short_out_flag_and_functional_syntax_that_exports_byte_identically() {
     let dir = outside();
     let kb = dir.path().join("kb.ttl").display().to_string();
-    ok(&run(
+    ok(&afford_in(
         dir.path(),
         &[
             "experiment",
@@ -161,10 +144,10 @@ fn one_short_out_flag_and_functional_syntax_that_exports_byte_identically() {
         ],
     ));
     assert!(dir.path().join("c.csv").is_file());
-    ok(&run(dir.path(), &["dataset", "-o", "d.csv"]));
+    ok(&afford_in(dir.path(), &["dataset", "-o", "d.csv"]));
     assert!(dir.path().join("d.csv").is_file());
     for name in ["a.ofn", "b.ofn"] {
-        ok(&run(
+        ok(&afford_in(
             dir.path(),
             &["export", "-o", name, "--data", "kb.ttl"],
         ));
@@ -189,7 +172,7 @@ fn one_short_out_flag_and_functional_syntax_that_exports_byte_identically() {
         "the learned attempts are exported"
     );
     // What was written reads back as a whole ontology.
-    let check = run(dir.path(), &["check", "a.ofn"]);
+    let check = afford_in(dir.path(), &["check", "a.ofn"]);
     ok(&check);
     assert!(
         check.stdout.contains("a.ofn: OWL functional, "),
@@ -203,14 +186,14 @@ fn one_short_out_flag_and_functional_syntax_that_exports_byte_identically() {
 fn every_error_has_one_prefix_and_says_what_was_expected() {
     let dir = outside();
     assert_bad_input(
-        &run(dir.path(), &["experiment", "--trials", "-5"]),
+        &afford_in(dir.path(), &["experiment", "--trials", "-5"]),
         &[
             "afford: invalid value '-5' for '--trials <TRIALS>': expected a whole number of at least 1",
         ],
         &[],
     );
     assert_bad_input(
-        &run(
+        &afford_in(
             dir.path(),
             &["experiment", "--trials", "1", "--ties", "frist"],
         ),
@@ -219,7 +202,7 @@ fn every_error_has_one_prefix_and_says_what_was_expected() {
         ],
         &[],
     );
-    let unknown = run(dir.path(), &["experimnt"]);
+    let unknown = afford_in(dir.path(), &["experimnt"]);
     assert_eq!(unknown.status, 2);
     assert_eq!(unknown.stderr.lines().count(), 1, "{}", unknown.stderr);
     assert!(
@@ -236,7 +219,7 @@ fn every_error_has_one_prefix_and_says_what_was_expected() {
 fn the_smaller_things() {
     let dir = outside();
     // An object as query output shows it.
-    let episode = run(
+    let episode = afford_in(
         dir.path(),
         &[
             "simulate",
@@ -256,7 +239,7 @@ fn the_smaller_things() {
         episode.stdout
     );
     assert!(!episode.stdout.contains("-0.0"), "{}", episode.stdout);
-    let vote = run(
+    let vote = afford_in(
         dir.path(),
         &[
             "vote",
@@ -267,7 +250,7 @@ fn the_smaller_things() {
     ok(&vote);
     // A PNG render is refused, not SVG written into a .png.
     assert_bad_input(
-        &run(
+        &afford_in(
             dir.path(),
             &[
                 "simulate",
@@ -287,11 +270,11 @@ fn the_smaller_things() {
         &[&dir.path().join("x.png").display().to_string()],
     );
     // JSON ends in a newline; a CONSTRUCT gives JSON-LD; CSV of a graph is refused.
-    let ask = run(dir.path(), &["query", "-e", "ASK {}", "--format", "json"]);
+    let ask = afford_in(dir.path(), &["query", "-e", "ASK {}", "--format", "json"]);
     ok(&ask);
     assert!(ask.stdout.ends_with("}\n"), "{:?}", ask.stdout);
     let construct = "CONSTRUCT { ?s a ?c } WHERE { ?s a ?c } LIMIT 3";
-    let jsonld = run(dir.path(), &["query", "-e", construct, "--format", "json"]);
+    let jsonld = afford_in(dir.path(), &["query", "-e", construct, "--format", "json"]);
     ok(&jsonld);
     let graph: serde_json::Value = serde_json::from_str(&jsonld.stdout).unwrap();
     assert!(
@@ -301,7 +284,7 @@ fn the_smaller_things() {
     );
     assert!(jsonld.stdout.contains("\"@id\""), "{}", jsonld.stdout);
     assert_bad_input(
-        &run(dir.path(), &["query", "-e", construct, "--format", "csv"]),
+        &afford_in(dir.path(), &["query", "-e", construct, "--format", "csv"]),
         &[
             "afford: -e: --format csv: a CONSTRUCT or DESCRIBE answer is a graph, not a table: expected table (Turtle) or json (JSON-LD)",
         ],
@@ -309,10 +292,10 @@ fn the_smaller_things() {
     );
     // A decimal in a table as a person reads it; every digit in CSV.
     let division = "SELECT (11/18 AS ?x) (-0.0 AS ?z) WHERE {}";
-    let table = run(dir.path(), &["query", "-e", division]);
+    let table = afford_in(dir.path(), &["query", "-e", division]);
     ok(&table);
     assert!(table.stdout.contains("0.6111  0"), "{}", table.stdout);
-    let csv = run(dir.path(), &["query", "-e", division, "--format", "csv"]);
+    let csv = afford_in(dir.path(), &["query", "-e", division, "--format", "csv"]);
     ok(&csv);
     assert!(
         csv.stdout.contains("0.611111111111111111"),
@@ -320,7 +303,7 @@ fn the_smaller_things() {
         csv.stdout
     );
     // Every description in the list is a whole sentence.
-    let list = run(dir.path(), &["query", "--list"]);
+    let list = afford_in(dir.path(), &["query", "--list"]);
     ok(&list);
     for line in list.stdout.lines() {
         assert!(line.trim_end().ends_with(['.', '?']), "cut: {line}");

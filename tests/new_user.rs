@@ -2,25 +2,8 @@
 //! repository (issue 14): the object list, output paths, the ontology checked before any run,
 //! no silent fallbacks, saved knowledge that reads back.
 
-use crate::util::{Run, afford_in, assert_bad_input, data, root};
+use crate::util::{afford_in, assert_bad_input, data, ok, outside, root};
 use std::path::Path;
-
-/// An empty folder outside the repository.
-fn outside() -> tempfile::TempDir {
-    tempfile::tempdir().unwrap()
-}
-
-fn run(dir: &Path, args: &[&str]) -> Run {
-    afford_in(dir, args)
-}
-
-fn ok(run: &Run) {
-    assert_eq!(
-        run.status, 0,
-        "stdout:\n{}\nstderr:\n{}",
-        run.stdout, run.stderr
-    );
-}
 
 /// A copy of the shipped ontology folder in `dir`, with `edit` applied to objects.ttl.
 fn edited_ontology(dir: &Path, edit: impl Fn(String) -> String) -> String {
@@ -46,7 +29,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 #[test]
 fn objects_lists_the_catalogue_with_hand_fit_in_three_formats() {
     let dir = outside();
-    let table = run(dir.path(), &["objects"]);
+    let table = afford_in(dir.path(), &["objects"]);
     ok(&table);
     let header = table.stdout.lines().next().unwrap();
     for column in [
@@ -94,7 +77,7 @@ fn objects_lists_the_catalogue_with_hand_fit_in_three_formats() {
     );
     assert!(table.stdout.contains("22 object(s)"), "{}", table.stdout);
 
-    let csv = run(
+    let csv = afford_in(
         dir.path(),
         &["objects", "--objects", "ycb", "--format", "csv"],
     );
@@ -105,7 +88,7 @@ fn objects_lists_the_catalogue_with_hand_fit_in_three_formats() {
         "object,catalogue,shape,size,width_m,depth_m,height_m,mass_kg,friction,opens_"
     ));
 
-    let json = run(dir.path(), &["objects", "--format", "json"]);
+    let json = afford_in(dir.path(), &["objects", "--format", "json"]);
     ok(&json);
     assert!(json.stdout.ends_with("]\n"));
     let value: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
@@ -160,13 +143,13 @@ fn a_bad_output_path_is_refused_before_any_work_naming_the_users_path() {
     ];
     for (args, line) in cases {
         let started = std::time::Instant::now();
-        let result = run(dir.path(), &args);
+        let result = afford_in(dir.path(), &args);
         assert_bad_input(&result, &[&line], &[]);
         // Refused before the run: nothing printed, and far sooner than 1000 trials take.
         assert!(result.stdout.is_empty(), "{args:?}: {}", result.stdout);
         assert!(started.elapsed().as_secs() < 20, "{args:?}");
     }
-    let figures = run(
+    let figures = afford_in(
         dir.path(),
         &["figures", "--trials", "1000", "--out-dir", &under_file],
     );
@@ -185,7 +168,7 @@ fn a_bad_output_path_is_refused_before_any_work_naming_the_users_path() {
 #[test]
 fn dash_is_standard_output_and_files_get_the_usual_mode() {
     let dir = outside();
-    let csv = run(
+    let csv = afford_in(
         dir.path(),
         &[
             "experiment",
@@ -207,14 +190,14 @@ fn dash_is_standard_output_and_files_get_the_usual_mode() {
     assert_eq!(csv.stdout.lines().count(), 1 + 9, "{}", csv.stdout);
     assert!(csv.stderr.contains("approach random"), "{}", csv.stderr);
 
-    let turtle = run(dir.path(), &["export", "--out", "-"]);
+    let turtle = afford_in(dir.path(), &["export", "--out", "-"]);
     ok(&turtle);
     assert!(
         turtle.stdout.starts_with("@prefix"),
         "{}",
         &turtle.stdout[..60]
     );
-    let svg = run(
+    let svg = afford_in(
         dir.path(),
         &[
             "simulate",
@@ -236,7 +219,7 @@ fn dash_is_standard_output_and_files_get_the_usual_mode() {
     );
     assert!(svg.stderr.contains("outcome"), "{}", svg.stderr);
 
-    ok(&run(dir.path(), &["dataset", "--out", "set.csv"]));
+    ok(&afford_in(dir.path(), &["dataset", "--out", "set.csv"]));
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
@@ -277,9 +260,9 @@ fn every_command_refuses_an_ontology_check_reports() {
         vec!["vote", "--object", "coke-small", "--ontology", &folder],
         vec!["query", "-e", "ASK {}", "--ontology", &folder],
     ] {
-        assert_bad_input(&run(dir.path(), &args), &[&expected], &[&out]);
+        assert_bad_input(&afford_in(dir.path(), &args), &[&expected], &[&out]);
     }
-    let check = run(dir.path(), &["check", &folder]);
+    let check = afford_in(dir.path(), &["check", &folder]);
     assert_bad_input(
         &check,
         &[&expected, "afford: check found 1 problem(s)"],
@@ -297,7 +280,7 @@ fn check_reports_a_functional_property_given_twice_and_a_value_that_is_no_number
     let objects = format!("{folder}/objects.ttl");
     let text = std::fs::read_to_string(&objects).unwrap();
     let (mass, height) = (line_of(&text, "0.54 , 0.6"), line_of(&text, "\"tall\""));
-    let run = run(dir.path(), &["check", &folder]);
+    let run = afford_in(dir.path(), &["check", &folder]);
     assert_bad_input(
         &run,
         &[
@@ -318,7 +301,7 @@ fn check_reports_a_functional_property_given_twice_and_a_value_that_is_no_number
 fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
     let dir = outside();
     assert_bad_input(
-        &run(
+        &afford_in(
             dir.path(),
             &["experiment", "--trials", "1", "--queries", "qeuries"],
         ),
@@ -336,7 +319,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
     .unwrap();
     let expected = "afford: mine/rule: a folder afford does not read: expected catalogue/, disagree/, entailment/, evidence/, examples/, policy/, remote/, rules/, thompson/, voting/ (did you mean rules/?)";
     assert_bad_input(
-        &run(
+        &afford_in(
             dir.path(),
             &["experiment", "--trials", "1", "--queries", "mine"],
         ),
@@ -344,7 +327,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
         &[],
     );
     assert_bad_input(
-        &run(dir.path(), &["query", "--list", "--queries", "mine"]),
+        &afford_in(dir.path(), &["query", "--list", "--queries", "mine"]),
         &[expected],
         &[],
     );
@@ -353,7 +336,7 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
     std::fs::create_dir(dir.path().join("mine/voting")).unwrap();
     std::fs::write(dir.path().join("mine/voting/vote.rq"), "SELECT * {}").unwrap();
     assert_bad_input(
-        &run(
+        &afford_in(
             dir.path(),
             &["experiment", "--trials", "1", "--queries", "mine"],
         ),
@@ -368,14 +351,14 @@ fn a_misspelt_queries_folder_or_subfolder_is_an_error_saying_what_it_found() {
 fn a_new_objects_file_alone_adds_to_the_default_ontology() {
     let dir = outside();
     std::fs::copy(data("two_litre_bottle.ttl"), dir.path().join("bottle.ttl")).unwrap();
-    let list = run(
+    let list = afford_in(
         dir.path(),
         &["objects", "--ontology", "bottle.ttl", "--objects", "lab"],
     );
     ok(&list);
     assert!(list.stdout.contains("10 object(s)"), "{}", list.stdout);
     assert!(list.stdout.contains("coke-2l "), "{}", list.stdout);
-    let episode = run(
+    let episode = afford_in(
         dir.path(),
         &[
             "simulate",
@@ -405,7 +388,7 @@ fn several_files_declaring_an_import_are_an_error_naming_them() {
     std::fs::copy(&grasping, dir.path().join("grasping-old.ttl")).unwrap();
     std::fs::copy(data("two_litre_bottle.ttl"), dir.path().join("bottle.ttl")).unwrap();
     assert_bad_input(
-        &run(dir.path(), &["check", "bottle.ttl"]),
+        &afford_in(dir.path(), &["check", "bottle.ttl"]),
         &[
             "afford: bottle.ttl: owl:imports <https://w3id.org/afford/grasping> is declared by several files beside it: ./grasping-old.ttl, ./grasping.ttl: expected one (give the one meant as an ontology file, or map it in a catalog-v001.xml)",
         ],
@@ -417,7 +400,7 @@ fn several_files_declaring_an_import_are_an_error_naming_them() {
 fn save_kb_with_several_approaches_saves_one_each_that_reads_back_with_its_objects() {
     let dir = outside();
     std::fs::copy(data("two_litre_bottle.ttl"), dir.path().join("bottle.ttl")).unwrap();
-    let saved = run(
+    let saved = afford_in(
         dir.path(),
         &[
             "experiment",
@@ -464,14 +447,14 @@ fn save_kb_with_several_approaches_saves_one_each_that_reads_back_with_its_objec
     std::fs::copy(dir.path().join("kb-voting.ttl"), later.join("kb.ttl")).unwrap();
     let query = "SELECT ?o WHERE { ?o <https://w3id.org/afford/grasping#mass> 2.13 }";
     assert_bad_input(
-        &run(&later, &["query", "-e", query, "--data", "kb.ttl"]),
+        &afford_in(&later, &["query", "-e", query, "--data", "kb.ttl"]),
         &[
             "afford: kb.ttl: owl:imports <https://w3id.org/afford/test/heavy> cannot be resolved locally: expected a file declaring that ontology beside it, in the files given, or in a catalog-v001.xml",
         ],
         &[],
     );
     std::fs::copy(dir.path().join("bottle.ttl"), later.join("bottle.ttl")).unwrap();
-    let found = run(
+    let found = afford_in(
         &later,
         &["query", "-e", query, "--data", "kb.ttl", "--format", "csv"],
     );

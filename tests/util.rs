@@ -34,6 +34,20 @@ pub fn afford_in(dir: &Path, args: &[&str]) -> Run {
     }
 }
 
+/// An empty folder outside the repository, to run the binary from as a new user would.
+pub fn outside() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+/// Assert a run succeeded, showing what it printed if not.
+pub fn ok(run: &Run) {
+    assert_eq!(
+        run.status, 0,
+        "stdout:\n{}\nstderr:\n{}",
+        run.stdout, run.stderr
+    );
+}
+
 /// Run `afford` from the project root.
 pub fn afford(args: &[&str]) -> Run {
     afford_in(&root(), args)
