@@ -42,3 +42,5 @@ mod disagree;
 mod evidence;
 // `--endpoint` against `oxigraph serve`: curves, fleets, concurrent runs, a killed server, push.
 mod endpoint;
+// The reference curves of every approach, byte for byte.
+mod reference;

@@ -1,7 +1,10 @@
 //! Running the real `afford` binary from the project root.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output, Stdio};
+use std::thread;
+use std::time::{Duration, Instant};
 
 /// What a run printed and returned.
 pub struct Run {
@@ -20,13 +23,58 @@ pub fn data(name: &str) -> String {
     root().join("tests/data").join(name).display().to_string()
 }
 
+/// How long any child process of a test may run before it is killed and the test fails: a
+/// regression that hangs (a server that never answers, a loop that never ends) fails CI instead of
+/// stalling it.
+pub const CHILD_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// Run a command to its end with its output captured, killing it and failing the test if it runs
+/// longer than `limit`.
+pub fn output_within(command: &mut Command, limit: Duration) -> Output {
+    let mut child = command
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the command starts");
+    // Read both pipes on their own threads, so a child that fills one never blocks on it.
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    let mut stderr = child.stderr.take().expect("piped stderr");
+    let out = thread::spawn(move || {
+        let mut bytes = Vec::new();
+        stdout.read_to_end(&mut bytes).map(|_| bytes)
+    });
+    let err = thread::spawn(move || {
+        let mut bytes = Vec::new();
+        stderr.read_to_end(&mut bytes).map(|_| bytes)
+    });
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("the child can be waited on") {
+            break status;
+        }
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{command:?} ran longer than {limit:?} and was killed");
+        }
+        thread::sleep(Duration::from_millis(20));
+    };
+    Output {
+        status,
+        stdout: out.join().unwrap().expect("stdout is read"),
+        stderr: err.join().unwrap().expect("stderr is read"),
+    }
+}
+
 /// Run `afford` with arguments, from `dir`.
 pub fn afford_in(dir: &Path, args: &[&str]) -> Run {
-    let output = Command::new(env!("CARGO_BIN_EXE_afford"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the afford binary runs");
+    let output = output_within(
+        Command::new(env!("CARGO_BIN_EXE_afford"))
+            .args(args)
+            .current_dir(dir),
+        CHILD_TIMEOUT,
+    );
     Run {
         status: output.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
