@@ -214,6 +214,9 @@ pub struct ObjectListing {
     /// Per hand (identifier): the regions whose width the hand opens to; every region when it
     /// fits the object anywhere it grasps, none when it fits nowhere.
     pub fits: Vec<(String, Vec<crate::domain::Region>)>,
+    /// Per hand: the regions the hand reaches, those at which no grasp of the hand's dataset
+    /// (every force, nominal world) ends in a position error.
+    pub reaches: Vec<(String, Vec<crate::domain::Region>)>,
 }
 
 /// Every loaded object with its catalogues and hand fit, in the order of `objects`. The hands are
@@ -236,8 +239,24 @@ pub fn listing(
         let text = iri.as_str();
         text[text.rfind(['#', '/']).map_or(0, |i| i + 1)..].to_owned()
     };
+    // Each hand's dataset, simulated once: which (object, region) grasps end in a position error.
+    let mut unreached = Vec::with_capacity(chosen.len());
+    for hand in &chosen {
+        let config = EpisodeConfig {
+            gripper: hand.gripper.clone(),
+            ..EpisodeConfig::default()
+        };
+        let dataset = crate::dataset::Dataset::simulate(objects, &config)?;
+        let missed: std::collections::HashSet<(usize, Region)> = dataset
+            .instances
+            .iter()
+            .filter(|i| i.episode.outcome == crate::domain::Outcome::PositionError)
+            .map(|i| (i.object, i.grasp.region))
+            .collect();
+        unreached.push(missed);
+    }
     let mut rows = Vec::with_capacity(objects.objects.len());
-    for object in &objects.objects {
+    for (index, object) in objects.objects.iter().enumerate() {
         let model = object.model()?;
         let fits = chosen
             .iter()
@@ -249,6 +268,17 @@ pub fn listing(
                 let regions = Region::ALL
                     .into_iter()
                     .filter(|&r| width_to_open(&model, r, &config) <= hand.gripper.max_opening_m)
+                    .collect();
+                (hand.id.clone(), regions)
+            })
+            .collect();
+        let reaches = chosen
+            .iter()
+            .zip(&unreached)
+            .map(|(hand, missed)| {
+                let regions = Region::ALL
+                    .into_iter()
+                    .filter(|&r| !missed.contains(&(index, r)))
                     .collect();
                 (hand.id.clone(), regions)
             })
@@ -277,6 +307,7 @@ pub fn listing(
             mass: object.mass,
             friction: object.friction,
             fits,
+            reaches,
         });
     }
     Ok(rows)

@@ -105,47 +105,6 @@ impl Error {
     }
 }
 
-/// Outputs that cannot be written as asked (found before any work where they can be).
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum OutputError {
-    /// Two outputs asked for standard output.
-    #[error("-: only one output can go to standard output")]
-    OneStdout,
-    /// A storyboard asked for in another format than SVG.
-    #[error(
-        "{path}: the storyboard is drawn as SVG: expected a .svg file, or - for standard output"
-    )]
-    NotSvg {
-        /// The file asked for.
-        path: String,
-    },
-    /// A graph answer asked for as a table.
-    #[error(
-        "{name}: {format}: a CONSTRUCT or DESCRIBE answer is a graph, not a table: expected table (Turtle) or json (JSON-LD)"
-    )]
-    GraphAsTable {
-        /// The query.
-        name: String,
-        /// The format asked for.
-        format: &'static str,
-    },
-    /// A report asked for in a format not known by its extension.
-    #[error("{path}: unknown report format: expected .tsv or .json")]
-    ReportFormat {
-        /// The file asked for.
-        path: String,
-    },
-    /// Triples that OWL functional syntax cannot hold.
-    #[error("{path}: {message}")]
-    FunctionalSyntax {
-        /// The file asked for.
-        path: String,
-        /// What the writer refused.
-        message: String,
-    },
-}
-
 /// A setting of a run that the library checks, as it names it in messages. The command line
 /// maps each to the flag that sets it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -227,84 +186,7 @@ pub enum EngineError {
     },
 }
 
-/// Write a file atomically: to a temporary file beside it, then renamed over it, so a killed run
-/// never leaves a truncated file.
-pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<(), Error> {
-    write_all_atomically(&[(path, bytes)])
-}
-
-/// Write several files all or nothing: each to a temporary file beside it first, and only once
-/// every one is written are they renamed into place. If a rename still fails, the files already
-/// renamed are removed again, so a failed run leaves none of its outputs. The temporary files
-/// are created as any new file is (mode 0666 less the umask), so the outputs get the usual mode.
-pub fn write_all_atomically(files: &[(&std::path::Path, &[u8])]) -> Result<(), Error> {
-    let failed = |path: &std::path::Path, error: std::io::Error| Error::Write {
-        path: path.display().to_string(),
-        error,
-    };
-    let mut written: Vec<(&std::path::Path, std::path::PathBuf)> = Vec::with_capacity(files.len());
-    let remove_all = |temporaries: &[(&std::path::Path, std::path::PathBuf)]| {
-        for (_, temporary) in temporaries {
-            let _ = std::fs::remove_file(temporary);
-        }
-    };
-    for &(path, bytes) in files {
-        match write_temporary(path, bytes) {
-            Ok(temporary) => written.push((path, temporary)),
-            Err(error) => {
-                remove_all(&written);
-                return Err(failed(path, error));
-            }
-        }
-    }
-    let mut renamed: Vec<&std::path::Path> = Vec::with_capacity(written.len());
-    for (index, (path, temporary)) in written.iter().enumerate() {
-        if let Err(error) = std::fs::rename(temporary, path) {
-            for done in renamed {
-                let _ = std::fs::remove_file(done);
-            }
-            remove_all(&written[index..]);
-            return Err(failed(path, error));
-        }
-        renamed.push(path);
-    }
-    Ok(())
-}
-
-/// Write `bytes` to a new file beside `path` (`.NAME.PID-N.tmp`), synced; returns its path.
-fn write_temporary(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<std::path::PathBuf> {
-    use std::io::Write;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let folder = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => std::path::Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    loop {
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let temporary = folder.join(format!(".tmp.{name}.{}-{n}", std::process::id()));
-        let mut file = match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&temporary)
-        {
-            Ok(file) => file,
-            Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(error) => return Err(error),
-        };
-        let result = file.write_all(bytes).and_then(|()| file.sync_all());
-        if let Err(error) = result {
-            drop(file);
-            let _ = std::fs::remove_file(&temporary);
-            return Err(error);
-        }
-        return Ok(temporary);
-    }
-}
+pub use crate::output::{OutputError, write_all_atomically, write_atomically};
 
 #[cfg(test)]
 mod tests {
@@ -330,38 +212,5 @@ mod tests {
             value.to_string(),
             "episodes per grasp 0: expected at least 1"
         );
-    }
-
-    #[test]
-    fn a_failed_output_leaves_none_of_a_commands_files() {
-        let dir = tempfile::tempdir().unwrap();
-        let first = dir.path().join("curve.csv");
-        let second = dir.path().join("missing").join("kb.ttl");
-        let error = write_all_atomically(&[(&first, b"a"), (&second, b"b")]).unwrap_err();
-        assert_eq!(
-            error.to_string(),
-            format!(
-                "{}: cannot write: No such file or directory (os error 2)",
-                second.display()
-            )
-        );
-        assert!(error.is_bad_input());
-        // Nothing in the folder: neither the first file nor a temporary one.
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
-        write_all_atomically(&[(&first, b"a")]).unwrap();
-        assert_eq!(std::fs::read(&first).unwrap(), b"a");
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn outputs_get_the_mode_of_any_new_file() {
-        use std::os::unix::fs::PermissionsExt;
-        let dir = tempfile::tempdir().unwrap();
-        let plain = dir.path().join("plain");
-        std::fs::File::create(&plain).unwrap();
-        let written = dir.path().join("written.csv");
-        write_all_atomically(&[(&written, b"x")]).unwrap();
-        let mode = |p: &std::path::Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
-        assert_eq!(mode(&written), mode(&plain));
     }
 }

@@ -15,6 +15,7 @@ pub mod hands;
 pub mod knowledge;
 pub mod ontology;
 pub mod outcomes;
+pub mod output;
 pub mod policy;
 pub mod quality_report;
 pub mod report;

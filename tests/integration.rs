@@ -44,3 +44,7 @@ mod evidence;
 mod endpoint;
 // The reference curves of every approach, byte for byte.
 mod reference;
+// Outputs that never destroy: links, FIFOs, devices, one file per output, extensions, staged figures.
+mod outputs;
+// Results in every output: transfer summaries in JSON and --summary, reach per hand and region.
+mod results;

@@ -147,17 +147,24 @@ pub enum Command {
         outcomes: Option<PathBuf>,
         #[command(flatten)]
         hand: HandArgs,
-        /// Write the curve as CSV (`-`: standard output).
+        /// Write the curves as CSV, or as JSON with each approach's results for a .json file
+        /// (`-`: CSV on standard output).
         #[arg(short = 'o', long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
         /// Save the learned knowledge of the first trial as Turtle importing the ontologies it
-        /// was learned with; with several approaches one file each (kb.ttl → kb-voting.ttl).
+        /// was learned with (.nt N-Triples, .owl RDF/XML); with several approaches one file each
+        /// (kb.ttl → kb-voting.ttl).
         #[arg(long, value_name = "FILE.ttl")]
         save_kb: Option<PathBuf>,
         /// Save what the rules inferred during that trial, the graph the policies read (Turtle;
         /// .nt N-Triples, .owl RDF/XML); with several approaches one file each.
         #[arg(long, value_name = "FILE.ttl")]
         save_inferred: Option<PathBuf>,
+        /// Write each approach's results as JSON: the mean over positions 2 to the last, the
+        /// capped visits and, for a transfer, the test block after and alone and which is better
+        /// (`-`: standard output).
+        #[arg(long, value_name = "FILE.json")]
+        summary: Option<PathBuf>,
         /// How to print the curves.
         #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
         format: ReportFormat,

@@ -4,9 +4,10 @@ use super::args::{
     ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
 };
 use super::outputs::{
-    check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes, per_approach,
-    write_outputs,
+    check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
+    knowledge_bytes, per_approach, write_outputs,
 };
+use super::results::{Summary, Transfer, curves_json, summaries_json};
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
@@ -16,6 +17,7 @@ use afford::experiment::difficulty::Difficulty;
 use afford::experiment::world;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
+use afford::output::{FileFormat, format_for};
 use afford::policy::voting::{Terms, Ties};
 use afford::session::{Session, SessionOptions};
 use afford::simulation::{EpisodeConfig, Noise};
@@ -105,6 +107,12 @@ pub fn dataset(
 ) -> Result<(), CliError> {
     let paths: Vec<&Path> = [args.out, args.ttl].into_iter().flatten().collect();
     check_outputs(&paths)?;
+    if let Some(path) = args.out {
+        format_for(path, "the training set", &[FileFormat::Csv])?;
+    }
+    if let Some(path) = args.ttl {
+        check_graph_output(path, "the training set")?;
+    }
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let session = super::visit::session_visiting(inputs, objects)?;
     if let Some(path) = args.outcomes {
@@ -190,10 +198,19 @@ pub struct ExperimentArgs {
     pub out: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
     pub save_inferred: Option<PathBuf>,
+    pub summary: Option<PathBuf>,
     pub format: ReportFormat,
     pub server: super::args::EndpointArgs,
     pub run_id: Option<String>,
     pub robots: Option<usize>,
+}
+
+/// What a run compares its curve with, printed under it.
+enum Comparison {
+    /// A transfer's test block after training and alone.
+    Transfer(Transfer),
+    /// A fleet's lines against one robot alone.
+    Fleet(String),
 }
 
 fn approach_of(arg: ApproachArg) -> Approach {
@@ -244,8 +261,14 @@ pub fn figures(
             flags: "--trials, --cap and --episodes",
         });
     }
-    if let FiguresTarget::Write(dir) = target {
-        check_output_dir(dir)?;
+    match target {
+        FiguresTarget::Write(dir) => check_output_dir(dir)?,
+        FiguresTarget::Check(dir, _) if !dir.is_dir() => {
+            return Err(CliError::NoFigures {
+                path: dir.to_path_buf(),
+            });
+        }
+        FiguresTarget::Check(..) => {}
     }
     let session = super::visit::session_visiting(inputs, objects)?;
     let mut given = std::collections::HashMap::new();
@@ -279,20 +302,47 @@ pub fn figures(
             return report_check(&checks);
         }
     };
-    let trials_dir = out_dir.join("trials");
+    // Written into a folder beside the target and renamed into place whole: a failed or
+    // interrupted run leaves nothing.
+    let staged = afford::output::StagedFolder::new(out_dir)?;
+    let _interrupt = super::outputs::remove_on_interrupt(staged.path());
+    let trials_dir = staged.path().join("trials");
     std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
         path: trials_dir.display().to_string(),
         error,
     })?;
     let total = afford::figures::total_trials(&plan);
     let bar = progress_bar(total, "figures");
-    let report = afford::figures::run(&session, given, &plan, &settings, out_dir, &|n| {
+    let report = afford::figures::run(&session, given, &plan, &settings, staged.path(), &|n| {
         bar.inc(n as u64)
     })?;
     bar.finish_and_clear();
-    print(report.as_bytes());
+    staged.commit()?;
+    print(figures_summary(&report, out_dir).as_bytes());
     eprintln!("afford: wrote {}", out_dir.join("report.md").display());
     Ok(())
+}
+
+/// What `figures` prints: each figure's title and its files, and where the whole report is.
+fn figures_summary(report: &str, out_dir: &Path) -> String {
+    let mut out = String::new();
+    let mut figures = 0;
+    for line in report.lines() {
+        if let Some(title) = line.strip_prefix("## ") {
+            figures += 1;
+            out += &format!("{title}\n");
+        } else if let Some(image) = line.strip_prefix("![") {
+            if let Some((_, file)) = image.split_once("](") {
+                let stem = file.trim_end_matches(')').trim_end_matches(".png");
+                out += &format!("  {}/{stem}.svg, .png\n", out_dir.display());
+            }
+        }
+    }
+    out += &format!(
+        "{figures} figures; the report, with each curve's table and the comparisons: {}\n",
+        out_dir.join("report.md").display()
+    );
+    out
 }
 
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
@@ -316,8 +366,23 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     };
     let (kb_files, inferred_files) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
     let mut paths: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    paths.extend(args.summary.as_deref());
     paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
     check_outputs(&paths)?;
+    if let Some(path) = &args.summary {
+        format_for(path, "the summary", &[FileFormat::Json])?;
+    }
+    let out_format = args
+        .out
+        .as_deref()
+        .map(|p| format_for(p, "the curves", &[FileFormat::Csv, FileFormat::Json]))
+        .transpose()?;
+    for path in &kb_files {
+        check_graph_output(path, "the knowledge base")?;
+    }
+    for path in &inferred_files {
+        check_graph_output(path, "the inferred graph")?;
+    }
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let started = afford::evidence::start_time()?;
     let session = Session::open(&SessionOptions {
@@ -328,6 +393,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     let protocol =
         experiment::Protocol::new(session.visits.iter().map(|(_, r)| r.clone()).collect());
     let transfer = protocol.blocks.len() > 1;
+    let objects: usize = protocol.blocks.iter().map(|b| b.len()).sum();
+    if objects < 2 {
+        return Err(CliError::TooFewObjects { objects });
+    }
     if transfer && args.outcomes.is_some() {
         return Err(CliError::OutcomesWithTransfer);
     }
@@ -379,7 +448,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         options: options.clone(),
     };
     let mut curves = Vec::new();
-    let mut seconds = Vec::new();
+    let mut summaries = Vec::new();
     for (index, approach_arg) in args.approaches.iter().enumerate() {
         let approach = approach_of(*approach_arg);
         let factory = factory(approach);
@@ -409,14 +478,14 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                     &progress,
                 )
                 .map(|t| {
-                    let lines = super::visit::transfer_lines(&session.visits, &t);
-                    (t.transfer, Some(lines))
+                    let comparison = Transfer::of(&session.visits, &t);
+                    (t.transfer, Some(Comparison::Transfer(comparison)))
                 })
             } else if let (Some(remote), Some(robots)) = (&remote, args.robots) {
                 super::server::fleet(remote, &factory, robots, &config, &visits, &progress).map(
                     |(fleet, lines, curve)| {
                         lone = Some(curve);
-                        (fleet, Some(lines))
+                        (fleet, Some(Comparison::Fleet(lines)))
                     },
                 )
             } else {
@@ -438,35 +507,57 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 _ => format!("{} · hand {}", visits.describe(), hand.id),
             };
             let mut out = curve_text(&args, &result, &world, elapsed);
-            if let Some(lines) = comparison {
-                out += &lines;
+            match &comparison {
+                Some(Comparison::Transfer(transfer)) => out += &transfer.text(),
+                Some(Comparison::Fleet(lines)) => out += lines,
+                None => {}
             }
             out += &capped_visits_line(&result.trials, &visits.ids);
             report(&out, stdout_taken);
         }
+        let summary = |approach: &str, transfer| Summary {
+            approach: approach.to_owned(),
+            trials: args.trials,
+            seed: args.seed,
+            cap: args.cap,
+            seconds: elapsed.as_secs_f64(),
+            transfer,
+        };
+        let transfer = match comparison {
+            Some(Comparison::Transfer(transfer)) => Some(transfer),
+            _ => None,
+        };
+        summaries.push(summary(&result.policy, transfer));
         curves.push((result.policy, result.curve));
-        seconds.push(elapsed.as_secs_f64());
         if let Some(curve) = lone {
             // The lone robot's curve beside the fleet's.
+            summaries.push(summary(&curve.0, None));
             curves.push(curve);
-            seconds.push(elapsed.as_secs_f64());
         }
     }
+    let results: Vec<(Summary, &afford::experiment::curve::Curve)> = summaries
+        .into_iter()
+        .zip(curves.iter().map(|(_, c)| c))
+        .collect();
     match args.format {
         ReportFormat::Table => {}
         ReportFormat::Csv => report(
             &afford::experiment::curve::curves_csv(&curves),
             stdout_taken,
         ),
-        ReportFormat::Json => report(&curves_json(&args, &curves, &seconds), stdout_taken),
+        ReportFormat::Json => report(&curves_json(&results), stdout_taken),
     }
     // Every output is computed before any is written: a failure leaves none of them.
     let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(path) = &args.out {
-        outputs.push((
-            path,
-            afford::experiment::curve::curves_csv(&curves).into_bytes(),
-        ));
+        let bytes = match out_format {
+            Some(FileFormat::Json) => curves_json(&results),
+            _ => afford::experiment::curve::curves_csv(&curves),
+        };
+        outputs.push((path, bytes.into_bytes()));
+    }
+    if let Some(path) = &args.summary {
+        outputs.push((path, summaries_json(&results).into_bytes()));
     }
     if args.save_kb.is_some() || args.save_inferred.is_some() {
         for (index, approach_arg) in args.approaches.iter().enumerate() {
@@ -561,38 +652,4 @@ fn curve_text(
         elapsed.as_secs_f64()
     );
     out
-}
-
-/// The curves as JSON: per approach its points, the mean over positions 2 to the last and the
-/// capped visits.
-fn curves_json(
-    args: &ExperimentArgs,
-    curves: &[(String, afford::experiment::curve::Curve)],
-    seconds: &[f64],
-) -> String {
-    let approaches: Vec<serde_json::Value> = curves
-        .iter()
-        .zip(seconds)
-        .map(|((name, curve), seconds)| {
-            let last = curve.points.len();
-            serde_json::json!({
-                "approach": name,
-                "trials": args.trials,
-                "seed": args.seed,
-                "cap": args.cap,
-                "mean_over_positions_2_to_last": curve.mean_over(2, last),
-                "cap_hits": curve.cap_hits(),
-                "seconds": seconds,
-                "points": curve.points.iter().map(|p| serde_json::json!({
-                    "position": p.position,
-                    "mean_attempts": p.mean,
-                    "ci95_low": p.ci95_low,
-                    "ci95_high": p.ci95_high,
-                    "trials": p.trials,
-                    "cap_hits": p.cap_hits,
-                })).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    super::records::json_text(&serde_json::Value::Array(approaches))
 }

@@ -76,6 +76,16 @@ pub enum CliError {
         /// The thread pool's error.
         error: rayon::ThreadPoolBuildError,
     },
+    /// `figures --check` of a folder that is not there.
+    NoFigures {
+        /// The folder given.
+        path: PathBuf,
+    },
+    /// A learning curve asked of a catalogue too small to have one.
+    TooFewObjects {
+        /// The objects visited.
+        objects: usize,
+    },
 }
 
 impl CliError {
@@ -160,6 +170,16 @@ impl fmt::Display for CliError {
             CliError::Threads { error } => {
                 write!(f, "--threads: cannot start the worker threads: {error}")
             }
+            CliError::NoFigures { path } => write!(
+                f,
+                "figures --check {}: no such folder: expected a folder written by afford figures",
+                path.display()
+            ),
+            CliError::TooFewObjects { objects } => write!(
+                f,
+                "a learning curve needs at least 2 objects (the first visit learns, the mean is \
+                 over positions 2 to the last), and the catalogue visited has {objects}"
+            ),
         }
     }
 }

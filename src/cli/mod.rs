@@ -8,6 +8,7 @@ mod inspect;
 mod objects;
 mod outputs;
 mod records;
+mod results;
 pub(crate) mod server;
 mod trust;
 mod visit;
@@ -124,6 +125,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             out,
             save_kb,
             save_inferred,
+            summary,
             format,
             hybrid,
             server,
@@ -147,6 +149,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 out,
                 save_kb,
                 save_inferred,
+                summary,
                 format,
                 server,
                 run_id,

@@ -1,5 +1,6 @@
-//! `afford objects`: the catalogue's objects with what the ontology states and which hands
-//! open wide enough for them; and object identifiers as users paste them.
+//! `afford objects`: the catalogue's objects with what the ontology states, which hands open
+//! wide enough for them and which reach them, per region; and object identifiers as users
+//! paste them.
 
 use super::args::{Inputs, ReportFormat};
 use super::records::{Cell, Records};
@@ -59,9 +60,10 @@ pub fn list(objects: &str, format: ReportFormat, inputs: &Inputs) -> Result<(), 
         "mass_kg",
         "friction",
     ]);
-    records
-        .columns
-        .extend(hands.iter().map(|h| format!("opens_{h}")));
+    for hand in &hands {
+        records.columns.push(format!("opens_{hand}"));
+        records.columns.push(format!("reaches_{hand}"));
+    }
     for row in &rows {
         let mut cells = vec![
             Cell::text(row.id.clone()),
@@ -74,32 +76,38 @@ pub fn list(objects: &str, format: ReportFormat, inputs: &Inputs) -> Result<(), 
             Cell::maybe(row.mass, 3),
             Cell::maybe(row.friction, 2),
         ];
-        for (_, regions) in &row.fits {
-            let text = match regions.len() {
-                0 => "no".to_owned(),
-                n if n == Region::ALL.len() => "yes".to_owned(),
-                _ => regions
-                    .iter()
-                    .map(|r| r.name())
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            };
-            cells.push(Cell {
-                text,
-                json: serde_json::json!(regions.iter().map(|r| r.name()).collect::<Vec<_>>()),
-            });
+        for ((_, opens), (_, reaches)) in row.fits.iter().zip(&row.reaches) {
+            cells.push(regions_cell(opens));
+            cells.push(regions_cell(reaches));
         }
         records.push(cells);
     }
     let mut text = records.render(format);
     if format == ReportFormat::Table {
         text += &format!(
-            "{} object(s); opens_HAND: the grasp regions at which the hand opens wide enough for the object (yes: all four, no: none)\n",
+            "{} object(s); opens_HAND: the grasp regions at which the hand opens wide enough for the object; reaches_HAND: those at which no grasp of the hand's dataset ends in a position error (yes: all four, no: none)\n",
             rows.len()
         );
     }
     report(&text, false);
     Ok(())
+}
+
+/// Grasp regions as a cell: "yes" for all four, "no" for none, else their names.
+fn regions_cell(regions: &[Region]) -> Cell {
+    let text = match regions.len() {
+        0 => "no".to_owned(),
+        n if n == Region::ALL.len() => "yes".to_owned(),
+        _ => regions
+            .iter()
+            .map(|r| r.name())
+            .collect::<Vec<_>>()
+            .join(" "),
+    };
+    Cell {
+        text,
+        json: serde_json::json!(regions.iter().map(|r| r.name()).collect::<Vec<_>>()),
+    }
 }
 
 #[cfg(test)]

@@ -1,93 +1,35 @@
 //! A command's output files: checked before any work, the knowledge and inferred graphs of a
-//! store as files, and writing all of a command's outputs or none (`-` is standard output).
+//! store as files in the format their extension names, and writing all of a command's outputs
+//! or none (`-` is standard output), through [`afford::output`].
 
 use afford::Error;
 use afford::knowledge::knowledge_base_header;
 use afford::ontology::load::Document;
 use afford::ontology::vocab::{LEARNED_ONTOLOGY, OWL};
+use afford::output::{FileFormat, format_for};
 use afford::store::Graph;
 use oxigraph::io::RdfFormat;
 use oxigraph::model::{NamedNode, Triple};
 use std::path::{Path, PathBuf};
 
-/// True for `-`, standard output.
-pub fn is_stdout(path: &Path) -> bool {
-    path.as_os_str() == "-"
-}
+pub use afford::output::{check_output_dir, is_stdout};
 
-/// Check, before any work, that every output can be written: at most one is standard output,
-/// and each file's folder exists and takes a new file. A long run then never fails at its end
-/// for a mistyped folder.
+/// Check, before any work, that every output can be written (see [`afford::output::check_outputs`]).
 pub fn check_outputs(paths: &[&Path]) -> Result<(), Error> {
-    if paths.iter().filter(|p| is_stdout(p)).count() > 1 {
-        return Err(afford::error::OutputError::OneStdout.into());
-    }
-    for path in paths.iter().filter(|p| !is_stdout(p)) {
-        if path.is_dir() {
-            return Err(cannot_write(path, "it is a folder: expected a file name"));
-        }
-        let folder = folder_of(path);
-        if !folder.is_dir() {
-            let why = if folder.exists() {
-                format!("{} is not a folder", folder.display())
-            } else {
-                format!("the folder {} does not exist", folder.display())
-            };
-            return Err(cannot_write(path, &why));
-        }
-        probe(folder).map_err(|error| Error::Write {
-            path: path.display().to_string(),
-            error,
-        })?;
-    }
+    afford::output::check_outputs(paths).map(drop)
+}
+
+/// The formats a saved graph (`--save-kb`, `--save-inferred`, `dataset --ttl`) is written in, by
+/// extension: Turtle first, for `-` and a name with no known extension. Not OWL functional
+/// syntax: a learned graph alone lacks the declarations of the ontology it imports, which
+/// horned-owl needs to read it (`afford export --data KB -o FILE.ofn` writes both).
+pub const GRAPH_FORMATS: [FileFormat; 3] =
+    [FileFormat::Turtle, FileFormat::NTriples, FileFormat::RdfXml];
+
+/// Check, before any work, that a saved graph's extension names a format it is written in.
+pub fn check_graph_output(path: &Path, what: &'static str) -> Result<(), Error> {
+    format_for(path, what, &GRAPH_FORMATS)?;
     Ok(())
-}
-
-/// Check an output folder before any work: it is a folder that takes a new file, or it can be
-/// created (its nearest existing ancestor is such a folder).
-pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
-    let mut existing = dir;
-    while !existing.exists() {
-        existing = match existing.parent() {
-            Some(parent) if !parent.as_os_str().is_empty() => parent,
-            _ => Path::new("."),
-        };
-    }
-    if !existing.is_dir() {
-        return Err(cannot_write(
-            dir,
-            &format!("{} is not a folder", existing.display()),
-        ));
-    }
-    probe(existing).map_err(|error| Error::Write {
-        path: dir.display().to_string(),
-        error,
-    })
-}
-
-fn folder_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    }
-}
-
-fn cannot_write(path: &Path, why: &str) -> Error {
-    Error::Write {
-        path: path.display().to_string(),
-        error: std::io::Error::new(std::io::ErrorKind::NotFound, why.to_owned()),
-    }
-}
-
-/// Create and remove a file in `folder`: the one test of writability that holds for every
-/// cause (permissions, a read-only file system, ACLs).
-fn probe(folder: &Path) -> std::io::Result<()> {
-    let file = folder.join(format!(".tmp.afford-probe.{}", std::process::id()));
-    std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&file)?;
-    std::fs::remove_file(&file)
 }
 
 /// The file of one approach when a run has several (`kb.ttl` → `kb-voting.ttl`); the path
@@ -107,14 +49,15 @@ pub fn per_approach(path: &Path, approach: &str, several: bool) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// The format a saved graph is written in, by the path's extension: RDF/XML for .owl, .rdf and
-/// .xml, N-Triples for .nt, else Turtle.
-fn saved_format(path: &Path) -> RdfFormat {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("owl") | Some("rdf") | Some("xml") => RdfFormat::RdfXml,
-        Some("nt") => RdfFormat::NTriples,
+/// Triples as the bytes of a saved graph, in the format its extension names (checked before
+/// any work by [`check_graph_output`]).
+fn graph_bytes(triples: &[Triple], path: &Path, what: &'static str) -> Result<Vec<u8>, Error> {
+    let rdf = match format_for(path, what, &GRAPH_FORMATS)? {
+        FileFormat::NTriples => RdfFormat::NTriples,
+        FileFormat::RdfXml => RdfFormat::RdfXml,
         _ => RdfFormat::Turtle,
-    }
+    };
+    Ok(afford::store::serialize_triples(triples, rdf)?)
 }
 
 /// The inferred graph of a store (what the rules concluded, the graph the policies read).
@@ -122,12 +65,15 @@ pub fn inferred_bytes(
     store: &afford::store::KnowledgeStore,
     path: &Path,
 ) -> Result<Vec<u8>, Error> {
-    Ok(store.serialize(&[Graph::Inferred], saved_format(path))?)
+    let mut triples =
+        afford::store::export::one_ontology_header(store.triples(&[Graph::Inferred])?);
+    afford::store::sort_triples(&mut triples);
+    graph_bytes(&triples, path, "the inferred graph")
 }
 
-/// The learned graph of a store as a Turtle (or RDF/XML) file whose header imports every
-/// ontology it was learned with (the grasping ontology, the catalogues, a new object's file), so
-/// that read again it finds them, or says which is missing.
+/// The learned graph of a store as a file whose header imports every ontology it was learned
+/// with (the grasping ontology, the catalogues, a new object's file), so that read again it finds
+/// them, or says which is missing.
 pub fn knowledge_bytes(
     store: &afford::store::KnowledgeStore,
     path: &Path,
@@ -151,29 +97,97 @@ pub fn knowledge_bytes(
     let mut triples = header;
     triples.extend(store.triples(&[Graph::Learned])?);
     afford::store::sort_triples(&mut triples[at..]);
-    Ok(afford::store::serialize_triples(
-        &triples,
-        saved_format(path),
-    )?)
+    graph_bytes(&triples, path, "the knowledge base")
 }
 
-/// Write a command's output files all or nothing (`-` to standard output once the files are
-/// written), then say so.
+/// Write a command's outputs: the files all or nothing, then devices and FIFOs in place, then
+/// standard output; each file and device named once written.
 pub fn write_outputs(files: &[(&Path, Vec<u8>)]) -> Result<(), Error> {
-    let borrowed: Vec<(&Path, &[u8])> = files
-        .iter()
-        .filter(|(p, _)| !is_stdout(p))
-        .map(|(p, b)| (*p, b.as_slice()))
-        .collect();
-    afford::error::write_all_atomically(&borrowed)?;
-    for (path, bytes) in files {
-        if is_stdout(path) {
-            super::print(bytes);
-        } else {
-            eprintln!("afford: wrote {}", path.display());
-        }
+    let borrowed: Vec<(&Path, &[u8])> = files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    let stdout = afford::output::write_outputs(&borrowed)?;
+    for (path, _) in files.iter().filter(|(p, _)| !is_stdout(p)) {
+        eprintln!("afford: wrote {}", path.display());
+    }
+    if let Some(bytes) = stdout {
+        super::print(bytes);
     }
     Ok(())
+}
+
+/// While the guard lives, SIGINT or SIGTERM (Ctrl-C, `kill`) removes `staging` before the
+/// process ends (status 130), so an interrupted run leaves no half-written folder. The signal
+/// only sets a flag; a watcher thread does the removal, where any call is safe.
+pub fn remove_on_interrupt(staging: &Path) -> InterruptGuard {
+    use std::sync::atomic::Ordering;
+    *interrupt::STAGING.lock().unwrap_or_else(|e| e.into_inner()) = Some(staging.to_path_buf());
+    interrupt::install();
+    if !interrupt::WATCHING.swap(true, Ordering::SeqCst) {
+        std::thread::spawn(|| {
+            loop {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                if interrupt::SIGNALLED.load(Ordering::SeqCst) {
+                    let staging = interrupt::STAGING
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .take();
+                    if let Some(staging) = staging {
+                        // Workers may still be writing into it: try until it is gone.
+                        for _ in 0..50 {
+                            if std::fs::remove_dir_all(&staging).is_ok() || !staging.exists() {
+                                break;
+                            }
+                        }
+                    }
+                    std::process::exit(130);
+                }
+            }
+        });
+    }
+    InterruptGuard
+}
+
+/// Ends [`remove_on_interrupt`]'s watch of its folder.
+pub struct InterruptGuard;
+
+impl Drop for InterruptGuard {
+    fn drop(&mut self) {
+        *interrupt::STAGING.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    }
+}
+
+mod interrupt {
+    use std::path::PathBuf;
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    pub static STAGING: Mutex<Option<PathBuf>> = Mutex::new(None);
+    pub static SIGNALLED: AtomicBool = AtomicBool::new(false);
+    pub static WATCHING: AtomicBool = AtomicBool::new(false);
+
+    extern "C" fn on_signal(_: i32) {
+        // Only an atomic store: what a signal handler may safely do.
+        SIGNALLED.store(true, Ordering::SeqCst);
+    }
+
+    #[cfg(unix)]
+    pub fn install() {
+        // The C library's signal(2), which std links already: no crate for two calls.
+        unsafe extern "C" {
+            fn signal(signum: i32, handler: extern "C" fn(i32)) -> usize;
+        }
+        const SIGINT: i32 = 2;
+        const SIGTERM: i32 = 15;
+        // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+        unsafe {
+            signal(SIGINT, on_signal);
+            signal(SIGTERM, on_signal);
+        }
+    }
+
+    #[cfg(not(unix))]
+    pub fn install() {
+        let _ = on_signal;
+    }
 }
 
 #[cfg(test)]
@@ -189,15 +203,5 @@ mod tests {
         );
         assert_eq!(per_approach(kb, "voting", false), kb);
         assert_eq!(per_approach(Path::new("-"), "voting", true), Path::new("-"));
-    }
-
-    #[test]
-    fn a_missing_folder_is_named_before_any_work() {
-        let error = check_outputs(&[Path::new("/nonexistent/x.csv")]).unwrap_err();
-        assert_eq!(
-            error.to_string(),
-            "/nonexistent/x.csv: cannot write: the folder /nonexistent does not exist"
-        );
-        assert!(check_outputs(&[Path::new("-"), Path::new("-")]).is_err());
     }
 }

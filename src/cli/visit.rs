@@ -1,11 +1,9 @@
-//! Which catalogues a command visits (`--objects`, `--train`, `--test`) and how a transfer's
-//! comparison is printed.
+//! Which catalogues a command visits (`--objects`, `--train`, `--test`).
 
 use super::args::{Inputs, ObjectsArgs, VisitArgs};
 use super::options;
 use afford::Error;
 use afford::catalogues::CatalogueChoice;
-use afford::experiment;
 use afford::session::{Session, SessionOptions};
 
 /// The catalogues named by `--objects`, or `--train` then `--test` (none: the lab's).
@@ -27,30 +25,4 @@ pub fn session_visiting(inputs: &Inputs, objects: &ObjectsArgs) -> Result<Sessio
             .collect(),
         ..options(inputs, &[])
     })
-}
-
-/// A transfer's test block against the same catalogue visited alone from an empty knowledge base.
-pub fn transfer_lines(
-    visits: &[(String, std::ops::Range<usize>)],
-    result: &experiment::protocol::TransferResult,
-) -> String {
-    let (block, alone) = (&result.test_block, &result.test_alone);
-    let (train, test) = (&visits[0].0, &visits[visits.len() - 1].0);
-    let interval = |s: &experiment::BlockSummary| {
-        format!("{:.3} [{:.3}, {:.3}]", s.mean, s.ci95_low, s.ci95_high)
-    };
-    format!(
-        "test block {} (positions {}-{}): mean attempts {} over {} trials\n\
-         {} alone from an empty knowledge base: mean attempts {}\n\
-         transfer from {}: {:+.3} attempts per visit\n\n",
-        test,
-        result.test_positions.start + 1,
-        result.test_positions.end,
-        interval(block),
-        block.trials,
-        test,
-        interval(alone),
-        train,
-        block.mean - alone.mean
-    )
 }
