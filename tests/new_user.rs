@@ -43,6 +43,7 @@ fn objects_lists_the_catalogue_with_hand_fit_in_three_formats() {
         "opens_barrett-bh8-282",
         "opens_robotiq-2f-85",
         "opens_franka-hand",
+        "reaches_franka-hand",
     ] {
         assert!(header.contains(column), "{header}");
     }
@@ -70,6 +71,9 @@ fn objects_lists_the_catalogue_with_hand_fit_in_three_formats() {
             "1.340",
             "0.50",
             "yes",
+            "yes",
+            "top above",
+            "top above",
             "top above",
             "top above"
         ],

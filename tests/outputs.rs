@@ -154,24 +154,24 @@ fn two_outputs_naming_one_file_are_refused_before_any_work() {
         )
     );
     assert_eq!(same.status, 2);
-    // A name derived for one approach of several, and a link to a file already named.
+    // Names derived for each approach of several (kb.ttl: kb-ontology.ttl, kb-voting.ttl).
     let derived = experiment(&[
         "--approach",
         "ontology,voting",
         "--save-kb",
         &path("kb.ttl"),
         "--save-inferred",
-        &path("kb-voting.ttl"),
+        &path("kb.ttl"),
     ]);
     assert_eq!(derived.status, 2, "{}", derived.stderr);
-    assert!(
-        derived.stderr.contains(&format!(
-            "{} and {}: both name",
-            path("kb-voting.ttl"),
-            path("kb-voting.ttl")
-        )),
-        "{}",
-        derived.stderr
+    assert_eq!(
+        derived.stderr.trim(),
+        format!(
+            "afford: {} and {}: both name {}: expected a file of its own for each output",
+            path("kb-ontology.ttl"),
+            path("kb-ontology.ttl"),
+            real("kb-ontology.ttl")
+        )
     );
     std::os::unix::fs::symlink("a.ttl", dir.path().join("link.ttl")).unwrap();
     let linked = experiment(&[

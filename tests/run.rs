@@ -501,6 +501,19 @@ fn figures_writes_every_chart_and_the_report() {
         let png = std::fs::read(out.join(format!("{name}.png"))).unwrap();
         assert_eq!(&png[..4], b"\x89PNG", "{name}");
     }
+    // A short summary on stdout, each figure's title and files; the report is in report.md.
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines.len(), 2 * 11 + 1, "{}", run.stdout);
+    assert!(
+        lines[22]
+            .starts_with("11 figures; the report, with each curve's table and the comparisons: "),
+        "{}",
+        run.stdout
+    );
+    assert!(!run.stdout.contains('|'), "{}", run.stdout);
+    // Staged beside the folder and renamed into place: nothing else is left beside it.
+    let beside: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(beside.len(), 1);
     let noise = std::fs::read_to_string(out.join("noise.svg")).unwrap();
     assert!(noise.contains("noise level (0: nominal)"));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();

@@ -304,8 +304,9 @@ pub fn figures(
     };
     // Written into a folder beside the target and renamed into place whole: a failed or
     // interrupted run leaves nothing.
+    let interrupt = super::outputs::on_interrupt();
     let staged = afford::output::StagedFolder::new(out_dir)?;
-    let _interrupt = super::outputs::remove_on_interrupt(staged.path());
+    interrupt.remove(staged.path());
     let trials_dir = staged.path().join("trials");
     std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
         path: trials_dir.display().to_string(),
@@ -318,31 +319,9 @@ pub fn figures(
     })?;
     bar.finish_and_clear();
     staged.commit()?;
-    print(figures_summary(&report, out_dir).as_bytes());
+    print(super::results::figures_summary(&report, out_dir).as_bytes());
     eprintln!("afford: wrote {}", out_dir.join("report.md").display());
     Ok(())
-}
-
-/// What `figures` prints: each figure's title and its files, and where the whole report is.
-fn figures_summary(report: &str, out_dir: &Path) -> String {
-    let mut out = String::new();
-    let mut figures = 0;
-    for line in report.lines() {
-        if let Some(title) = line.strip_prefix("## ") {
-            figures += 1;
-            out += &format!("{title}\n");
-        } else if let Some(image) = line.strip_prefix("![") {
-            if let Some((_, file)) = image.split_once("](") {
-                let stem = file.trim_end_matches(')').trim_end_matches(".png");
-                out += &format!("  {}/{stem}.svg, .png\n", out_dir.display());
-            }
-        }
-    }
-    out += &format!(
-        "{figures} figures; the report, with each curve's table and the comparisons: {}\n",
-        out_dir.join("report.md").display()
-    );
-    out
 }
 
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
@@ -506,13 +485,13 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 experiment::Outcomes::Table(_) => visits.describe(),
                 _ => format!("{} · hand {}", visits.describe(), hand.id),
             };
-            let mut out = curve_text(&args, &result, &world, elapsed);
+            let mut out = super::results::curve_text(&args, &result, &world, elapsed);
             match &comparison {
                 Some(Comparison::Transfer(transfer)) => out += &transfer.text(),
                 Some(Comparison::Fleet(lines)) => out += lines,
                 None => {}
             }
-            out += &capped_visits_line(&result.trials, &visits.ids);
+            out += &super::results::capped_visits_line(&result.trials, &visits.ids);
             report(&out, stdout_taken);
         }
         let summary = |approach: &str, transfer| Summary {
@@ -596,60 +575,4 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         }
     }
     Ok(write_outputs(&outputs)?)
-}
-
-/// Which objects' visits ended at the cap without a success, so a user sees an unliftable object.
-fn capped_visits_line(trials: &[afford::experiment::TrialRecord], ids: &[String]) -> String {
-    let mut counts = vec![0usize; ids.len()];
-    for trial in trials {
-        for (&object, &capped) in trial.order.iter().zip(&trial.capped) {
-            counts[object] += usize::from(capped);
-        }
-    }
-    let named: Vec<String> = counts
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| **n > 0)
-        .map(|(i, n)| format!("{} ({n})", ids[i]))
-        .collect();
-    if named.is_empty() {
-        String::new()
-    } else {
-        format!(
-            "visits ended at the cap without a success: {}\n\n",
-            named.join(", ")
-        )
-    }
-}
-
-/// One approach's curve as text: the header, a line per position, the timings and the summary.
-fn curve_text(
-    args: &ExperimentArgs,
-    result: &experiment::ExperimentResult,
-    world: &str,
-    elapsed: std::time::Duration,
-) -> String {
-    let mut out = format!(
-        "approach {} · {} trials · seed {} · cap {} · world: {world}\n",
-        result.policy, args.trials, args.seed, args.cap,
-    );
-    out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
-    for p in &result.curve.points {
-        out += &format!(
-            "{:>8}  {:>13.3}  {:>8.3}  {:>9.3}  {:>8}\n",
-            p.position, p.mean, p.ci95_low, p.ci95_high, p.cap_hits
-        );
-    }
-    let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
-    let last = result.curve.points.len();
-    out += &format!(
-        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
-    );
-    out += &format!(
-        "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
-        result.curve.mean_over(2, last),
-        result.curve.cap_hits(),
-        elapsed.as_secs_f64()
-    );
-    out
 }

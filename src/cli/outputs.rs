@@ -114,12 +114,12 @@ pub fn write_outputs(files: &[(&Path, Vec<u8>)]) -> Result<(), Error> {
     Ok(())
 }
 
-/// While the guard lives, SIGINT or SIGTERM (Ctrl-C, `kill`) removes `staging` before the
-/// process ends (status 130), so an interrupted run leaves no half-written folder. The signal
-/// only sets a flag; a watcher thread does the removal, where any call is safe.
-pub fn remove_on_interrupt(staging: &Path) -> InterruptGuard {
+/// From now on, SIGINT or SIGTERM (Ctrl-C, `kill`) ends the process (status 130), first
+/// removing the folder the guard is given ([`InterruptGuard::remove`]), so an interrupted run
+/// leaves no half-written folder. Called before the folder is made, so no signal falls between.
+/// The signal only sets a flag; a watcher thread does the removal, where any call is safe.
+pub fn on_interrupt() -> InterruptGuard {
     use std::sync::atomic::Ordering;
-    *interrupt::STAGING.lock().unwrap_or_else(|e| e.into_inner()) = Some(staging.to_path_buf());
     interrupt::install();
     if !interrupt::WATCHING.swap(true, Ordering::SeqCst) {
         std::thread::spawn(|| {
@@ -146,8 +146,15 @@ pub fn remove_on_interrupt(staging: &Path) -> InterruptGuard {
     InterruptGuard
 }
 
-/// Ends [`remove_on_interrupt`]'s watch of its folder.
+/// Which folder an interrupt removes, until dropped.
 pub struct InterruptGuard;
+
+impl InterruptGuard {
+    /// Remove `staging` on an interrupt.
+    pub fn remove(&self, staging: &Path) {
+        *interrupt::STAGING.lock().unwrap_or_else(|e| e.into_inner()) = Some(staging.to_path_buf());
+    }
+}
 
 impl Drop for InterruptGuard {
     fn drop(&mut self) {

@@ -6,6 +6,7 @@
 use afford::experiment::curve::Curve;
 use afford::experiment::protocol::{BlockSummary, TransferResult};
 use serde_json::{Value, json};
+use std::path::Path;
 
 /// A transfer's comparison: the test block after the training block, and alone.
 #[derive(Debug, Clone)]
@@ -175,6 +176,87 @@ pub fn curves_json(results: &[(Summary, &Curve)]) -> String {
         })
         .collect();
     super::records::json_text(&Value::Array(all))
+}
+
+/// One approach's curve as text: the header, a line per position, the timings and the summary.
+pub fn curve_text(
+    args: &super::commands::ExperimentArgs,
+    result: &afford::experiment::ExperimentResult,
+    world: &str,
+    elapsed: std::time::Duration,
+) -> String {
+    let mut out = format!(
+        "approach {} · {} trials · seed {} · cap {} · world: {world}\n",
+        result.policy, args.trials, args.seed, args.cap,
+    );
+    out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
+    for p in &result.curve.points {
+        out += &format!(
+            "{:>8}  {:>13.3}  {:>8.3}  {:>9.3}  {:>8}\n",
+            p.position, p.mean, p.ci95_low, p.ci95_high, p.cap_hits
+        );
+    }
+    let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
+    let last = result.curve.points.len();
+    out += &format!(
+        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+    );
+    out += &format!(
+        "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
+        result.curve.mean_over(2, last),
+        result.curve.cap_hits(),
+        elapsed.as_secs_f64()
+    );
+    out
+}
+
+/// Which objects' visits ended at the cap without a success, so a user sees an unliftable object.
+pub fn capped_visits_line(trials: &[afford::experiment::TrialRecord], ids: &[String]) -> String {
+    let mut counts = vec![0usize; ids.len()];
+    for trial in trials {
+        for (&object, &capped) in trial.order.iter().zip(&trial.capped) {
+            counts[object] += usize::from(capped);
+        }
+    }
+    let named: Vec<String> = counts
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(i, n)| format!("{} ({n})", ids[i]))
+        .collect();
+    if named.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "visits ended at the cap without a success: {}\n\n",
+            named.join(", ")
+        )
+    }
+}
+
+/// What `figures` prints: each figure's title and its files, and where the whole report is.
+pub fn figures_summary(report: &str, out_dir: &Path) -> String {
+    let mut out = String::new();
+    let mut figures = 0;
+    let mut title = None;
+    for line in report.lines() {
+        if let Some(heading) = line.strip_prefix("## ") {
+            title = Some(heading);
+        } else if let (Some(heading), Some(image)) = (title, line.strip_prefix("![")) {
+            // A heading followed by its chart is a figure; the comparisons' heading is not.
+            if let Some((_, file)) = image.split_once("](") {
+                let stem = file.trim_end_matches(')').trim_end_matches(".png");
+                figures += 1;
+                out += &format!("{heading}\n  {}/{stem}.svg, .png\n", out_dir.display());
+                title = None;
+            }
+        }
+    }
+    out += &format!(
+        "{figures} figures; the report, with each curve's table and the comparisons: {}\n",
+        out_dir.join("report.md").display()
+    );
+    out
 }
 
 #[cfg(test)]
