@@ -283,15 +283,32 @@ impl UnknownName {
     }
 }
 
-/// The name in `names` nearest to `given`, if within a third of its length in edits.
+/// The name in `names` nearest to `given`, if within a third of its length in edits; else the
+/// one name whose leading hyphen-separated words `given` is (`franka` for `franka-hand`).
 pub fn nearest<'a>(given: &str, names: &[&'a str]) -> Option<&'a str> {
     let given = given.to_lowercase();
-    names
+    let close = names
         .iter()
         .map(|name| (levenshtein(&given, &name.to_lowercase()), *name))
         .filter(|(distance, name)| *distance <= (name.len().max(3) / 3).max(1))
         .min_by_key(|(distance, _)| *distance)
-        .map(|(_, name)| name)
+        .map(|(_, name)| name);
+    if close.is_some() || given.is_empty() {
+        return close;
+    }
+    let starting: Vec<&str> = names
+        .iter()
+        .filter(|name| {
+            let name = name.to_lowercase();
+            name.strip_prefix(&given)
+                .is_some_and(|rest| rest.starts_with(['-', '_']))
+        })
+        .copied()
+        .collect();
+    match starting.as_slice() {
+        [one] => Some(one),
+        _ => None,
+    }
 }
 
 /// Edit distance counting a swap of two neighbouring letters as one edit (optimal string
@@ -358,6 +375,15 @@ mod tests {
         assert_eq!(levenshtein("abc", "abc"), 0);
         assert_eq!(levenshtein("ab", "ba"), 1);
         assert_eq!(levenshtein("", "abc"), 3);
+    }
+
+    #[test]
+    fn a_name_cut_at_a_hyphen_is_suggested_when_only_one_starts_so() {
+        let hands = ["barrett-bh8-282", "robotiq-2f-85", "franka-hand"];
+        assert_eq!(nearest("franka", &hands), Some("franka-hand"));
+        assert_eq!(nearest("robotiq", &hands), Some("robotiq-2f-85"));
+        assert_eq!(nearest("fran", &hands), None);
+        assert_eq!(nearest("coke", &["coke-small", "coke-large"]), None);
     }
 
     #[test]

@@ -4,13 +4,19 @@
 
 mod cli;
 
-use clap::Parser;
 use clap::error::ErrorKind;
+use clap::{CommandFactory, FromArgMatches};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let arguments = match cli::args::Cli::try_parse() {
-        Ok(arguments) => arguments,
+    let parsed = cli::args::Cli::command()
+        .try_get_matches()
+        .and_then(|matches| {
+            let arguments = cli::args::Cli::from_arg_matches(&matches)?;
+            Ok((arguments, cli::flags::Given::of(&matches)))
+        });
+    let (arguments, given) = match parsed {
+        Ok(parsed) => parsed,
         Err(error)
             if matches!(
                 error.kind(),
@@ -26,7 +32,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match cli::run(arguments) {
+    match cli::run(arguments, &given) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("afford: {error}");

@@ -295,7 +295,7 @@ impl RuleSet {
 fn steps(update: &Update) -> Result<Vec<Step>, StoreError> {
     let parsed = SparqlParser::new()
         .parse_update(&update.text)
-        .map_err(|e| StoreError::syntax(&update.source_name, &e))?;
+        .map_err(|e| StoreError::syntax(&update.source_name, &update.text, &e))?;
     let delta = NamedNode::new_unchecked(DELTA_GRAPH);
     Ok(parsed
         .operations
@@ -328,7 +328,7 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
     };
     let parsed = SparqlParser::new()
         .parse_update(&update.text)
-        .map_err(|e| StoreError::syntax(&update.source_name, &e))?;
+        .map_err(|e| StoreError::syntax(&update.source_name, &update.text, &e))?;
     let only_insert = |found: &str| {
         refuse(format!(
             "a rule may only INSERT into GRAPH afford:next; found {found}"

@@ -50,44 +50,173 @@ pub struct Session {
     pub memberships: Memberships,
     /// The hands the ontology describes.
     pub hands: Hands,
+    /// Where the ontology and the SPARQL came from.
+    pub sources: Sources,
 }
 
-/// The ontology documents for these options: `ontology/` when it exists, else the embedded
-/// copy; files given replace it when they hold the grasping ontology (or import it from beside
-/// them), and are added to it otherwise (a new object's or hand's file).
-pub fn ontology_documents(paths: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
-    documents_with(paths, &[])
+/// Where a session's ontology and SPARQL came from, for a run to say.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    /// The ontology documents' names in load order (`embedded:ontology/objects.ttl` for a
+    /// shipped one).
+    pub ontology: Vec<String>,
+    /// Shipped documents a user's file declaring the same ontology replaced: (the user's file,
+    /// the shipped document's name).
+    pub replaced: Vec<(String, String)>,
+    /// The folder of SPARQL files read (none: the embedded queries alone).
+    pub queries: Option<PathBuf>,
+    /// A `./ontology/` folder not read, and why.
+    pub skipped: Option<String>,
 }
 
-/// The default ontology (`ontology/` when it exists, else the embedded copy) with `files`
-/// loaded beside it.
-fn default_with(files: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
-    let default = Path::new("ontology");
-    if default.is_dir() {
-        let mut all = vec![default.to_path_buf()];
-        all.extend(files.iter().cloned());
-        return load::load_with_imports(&all);
+/// The project's own ontology folder, read when no ontology is given.
+const PROJECT_ONTOLOGY: &str = "ontology";
+/// The project's own queries folder, read with its ontology folder.
+const PROJECT_QUERIES: &str = "queries";
+
+/// Whether `./ontology/` is afford's: a folder whose files name the grasping ontology (declare
+/// or import it). A folder of unrelated files (another project's) is not read: `Err` says why.
+fn project_folder() -> Option<Result<PathBuf, String>> {
+    let folder = Path::new(PROJECT_ONTOLOGY);
+    if !folder.is_dir() {
+        return None;
     }
-    // Outside the project: the embedded ontology, and each file's imports must be among it.
+    let files = load::ontology_files_in(folder).unwrap_or_default();
+    let related = files.iter().any(|file| {
+        std::fs::read(file).is_ok_and(|bytes| {
+            bytes
+                .windows(GRASPING_ONTOLOGY.len())
+                .any(|w| w == GRASPING_ONTOLOGY.as_bytes())
+        })
+    });
+    Some(if related {
+        Ok(folder.to_path_buf())
+    } else {
+        Err(format!(
+            "./{PROJECT_ONTOLOGY}/ not read: none of its {} ontology file(s) names {GRASPING_ONTOLOGY} \
+             (give it with --ontology to load it beside afford's)",
+            files.len()
+        ))
+    })
+}
+
+/// The SPARQL files a command runs: `--queries`, else `./queries/` beside a project's
+/// `./ontology/` when no ontology is given, else the embedded ones.
+pub fn query_source(queries: Option<&Path>, ontology: &[PathBuf]) -> QuerySource {
+    match queries {
+        Some(folder) => QuerySource::from_folder(folder),
+        None if ontology.is_empty()
+            && Path::new(PROJECT_QUERIES).is_dir()
+            && matches!(project_folder(), Some(Ok(_))) =>
+        {
+            QuerySource::from_folder(PROJECT_QUERIES)
+        }
+        None => QuerySource::embedded(),
+    }
+}
+
+/// The ontology documents for these paths: as `Session::open` loads them with no catalogue
+/// file (`./ontology/` or the embedded copy when none is given).
+pub fn ontology_documents(paths: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
+    Ok(documents_with(paths, &[])?.0)
+}
+
+/// The embedded ontology with `paths` (files, or folders of them) loaded beside it: a file
+/// declaring a shipped ontology's IRI replaces the shipped document; each file's imports must
+/// be among the documents.
+fn embedded_with(paths: &[PathBuf], sources: &mut Sources) -> Result<Vec<Document>, LoadError> {
+    let mut given = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            for file in load::ontology_files_in(path)? {
+                given.push(load::read_file(&file)?);
+            }
+        } else {
+            given.push(load::read_file(path)?);
+        }
+    }
     let mut documents = load::embedded_documents();
-    for path in files {
-        let document = load::read_file(path)?;
-        resolve_locally(&document, documents.iter())?;
-        documents.push(document);
+    documents.retain(|shipped| {
+        let replacing = shipped.ontology_iri.as_deref().and_then(|iri| {
+            given
+                .iter()
+                .find(|d| d.ontology_iri.as_deref() == Some(iri))
+        });
+        if let Some(user) = replacing {
+            sources
+                .replaced
+                .push((user.source_name.clone(), shipped.source_name.clone()));
+        }
+        replacing.is_none()
+    });
+    documents.extend(given);
+    for document in &documents {
+        resolve_locally(document, documents.iter())?;
     }
     let all: Vec<&Document> = documents.iter().collect();
     load::check_import_cycles(&all)?;
     Ok(documents)
 }
 
+/// Files given by name (not through a folder) replace a document from a folder that declares
+/// the same ontology: a copied, edited objects.ttl given beside `ontology/` stands for it.
+fn replace_from_folders(
+    mut documents: Vec<Document>,
+    paths: &[PathBuf],
+    sources: &mut Sources,
+) -> Vec<Document> {
+    let named = |d: &Document| {
+        d.path
+            .as_deref()
+            .is_some_and(|p| paths.iter().any(|given| given == p && !given.is_dir()))
+    };
+    let replacing: Vec<(String, String)> = documents
+        .iter()
+        .filter(|d| named(d))
+        .filter_map(|d| {
+            d.ontology_iri
+                .clone()
+                .map(|iri| (iri, d.source_name.clone()))
+        })
+        .collect();
+    documents.retain(|d| {
+        if named(d) {
+            return true;
+        }
+        let by = d
+            .ontology_iri
+            .as_deref()
+            .and_then(|iri| replacing.iter().find(|(declared, _)| declared == iri));
+        if let Some((_, user)) = by {
+            sources.replaced.push((user.clone(), d.source_name.clone()));
+        }
+        by.is_none()
+    });
+    documents
+}
+
 /// The ontology documents for these options, with catalogue files loaded beside them; a file
-/// already among them (ontology/ycb.ttl with the default folder) is read once.
-fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>, LoadError> {
-    if paths.is_empty() {
-        return default_with(files);
-    }
+/// already among them (ontology/ycb.ttl with the default folder) is read once. Given paths
+/// replace the default when they hold the grasping ontology (or import it from beside them),
+/// and are loaded beside it otherwise (a new object's or hand's file).
+fn documents_with(
+    paths: &[PathBuf],
+    files: &[PathBuf],
+) -> Result<(Vec<Document>, Sources), LoadError> {
+    let mut sources = Sources::default();
     let mut all = paths.to_vec();
+    if paths.is_empty() {
+        match project_folder() {
+            Some(Ok(folder)) => all.push(folder),
+            Some(Err(reason)) => sources.skipped = Some(reason),
+            None => {}
+        }
+    }
     all.extend(files.iter().cloned());
+    if all.is_empty() {
+        let documents = embedded_with(&[], &mut sources)?;
+        return Ok((documents, sources));
+    }
     // The grasping ontology itself, or a file holding its classes (a merged export).
     let object_type = format!("{GRASPING}ObjectType");
     let (rdf_type, owl_class) = (format!("{RDF}type"), format!("{OWL}Class"));
@@ -101,19 +230,22 @@ fn documents_with(paths: &[PathBuf], files: &[PathBuf]) -> Result<Vec<Document>,
                 })
         })
     };
-    match load::load_with_imports(&all) {
-        Ok(documents) if holds_grasping(&documents) => Ok(documents),
+    let documents = match load::load_with_imports(&all) {
+        Ok(documents) if holds_grasping(&documents) => {
+            replace_from_folders(documents, &all, &mut sources)
+        }
         // Files without the grasping ontology mean nothing alone: they extend the default.
-        Ok(_) => default_with(&all),
+        Ok(_) => embedded_with(&all, &mut sources)?,
         Err(LoadError::UnresolvedImport { iri, .. })
             if load::embedded_documents()
                 .iter()
                 .any(|d| load::declares(d, &iri)) =>
         {
-            default_with(&all)
+            embedded_with(&all, &mut sources)?
         }
-        Err(error) => Err(error),
-    }
+        Err(error) => return Err(error),
+    };
+    Ok((documents, sources))
 }
 
 /// The ontology files beside a knowledge-base file that declare what it imports and nothing
@@ -306,7 +438,7 @@ impl Session {
         if let Some(folder) = &options.queries {
             check_queries_folder(folder)?;
         }
-        let mut documents = documents_with(&options.ontology, &files)?;
+        let (mut documents, mut sources) = documents_with(&options.ontology, &files)?;
         let mut data: Vec<Document> = Vec::new();
         for path in &options.data {
             let document = load::read_file(path)?;
@@ -324,13 +456,9 @@ impl Session {
         let store = KnowledgeStore::new();
         store.load_documents(&documents, Graph::Ontology)?;
         store.load_documents(&data, Graph::Learned)?;
-        let queries = match &options.queries {
-            Some(folder) => QuerySource::from_folder(folder),
-            None if Path::new("queries").is_dir() && options.ontology.is_empty() => {
-                QuerySource::from_folder("queries")
-            }
-            None => QuerySource::embedded(),
-        };
+        let queries = query_source(options.queries.as_deref(), &options.ontology);
+        sources.queries = queries.folder.clone();
+        sources.ontology = documents.iter().map(|d| d.source_name.clone()).collect();
         crate::rules::entail(&store, &queries, &[Graph::Ontology, Graph::Learned])?;
         if !data.is_empty() {
             // Loaded knowledge is queried with what the rules infer from it (the affordance index).
@@ -367,6 +495,7 @@ impl Session {
             objects,
             memberships,
             hands,
+            sources,
         };
         if !options.unchecked {
             // The checks of `afford check`: a command never runs on an ontology it reports.

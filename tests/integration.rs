@@ -44,3 +44,5 @@ mod evidence;
 mod endpoint;
 // The reference curves of every approach, byte for byte.
 mod reference;
+// One shape for every command, the ontology's source, init, query --show, man pages (issue 25).
+mod shape;

@@ -77,9 +77,9 @@ fn construct_prints_turtle() {
 fn sparql_syntax_error_has_position() {
     let file = data("syntax_error.rq");
     let run = afford(&["query", &file]);
-    // The parser's list of expected tokens, cut to 160 characters: one line however long it is.
+    // What stands there and what could, in words: not the parser's list of tokens.
     let line = format!(
-        r#"afford: {file}:4:1: SPARQL syntax error: expected one of "$", "'", "'''", "(", "*", "+", "-", ".", "/", ":", "<", "<<", "<<(", "?", "[", "\"", "\"\"\"", "_:", "false", "true", "|", ['0'..='9'], ['A' .. …"#
+        "afford: {file}:4:1: SPARQL syntax error: found '}}': expected a term: a variable, an IRI, a prefixed name, a literal or a blank node"
     );
     assert_bad_input(&run, &[&line], &[]);
     assert!(run.stdout.is_empty(), "{}", run.stdout);

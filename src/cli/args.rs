@@ -15,6 +15,9 @@ pub const VERSION: &str = concat!(
 #[derive(Debug, Parser)]
 #[command(name = "afford", version = VERSION, about, long_about = None)]
 pub struct Cli {
+    /// Also print the developer's figures: time per attempt by stage, a noisy bank's time.
+    #[arg(short = 'v', long, global = true)]
+    pub verbose: bool,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -62,6 +65,9 @@ pub enum Command {
         /// List the example queries shipped in queries/ with a line each.
         #[arg(long, conflicts_with_all = ["file", "expression"])]
         list: bool,
+        /// Print a shipped query's text (a name `--list` prints, with or without queries/).
+        #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "expression", "list", "data", "format"])]
+        show: Option<String>,
         #[command(flatten)]
         server: EndpointArgs,
         #[command(flatten)]
@@ -86,6 +92,8 @@ pub enum Command {
         format: ReportFormat,
         #[command(flatten)]
         world: WorldArgs,
+        #[command(flatten)]
+        objects: ObjectLookup,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -203,8 +211,10 @@ pub enum Command {
         #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = whole)]
         seed: u64,
         /// Take the object from an outcome table's objects (`shape-size`) instead of the catalogue.
-        #[arg(long, value_name = "FILE.csv")]
+        #[arg(long, value_name = "FILE.csv", conflicts_with = "objects")]
         outcomes: Option<PathBuf>,
+        #[command(flatten)]
+        objects: ObjectLookup,
         /// How to print the voting table.
         #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
         format: ReportFormat,
@@ -233,8 +243,10 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = ExplainFormat::Text)]
         format: ExplainFormat,
         /// Take the object from an outcome table's objects (`shape-size`) instead of the catalogue.
-        #[arg(long, value_name = "FILE.csv")]
+        #[arg(long, value_name = "FILE.csv", conflicts_with = "objects")]
         outcomes: Option<PathBuf>,
+        #[command(flatten)]
+        objects: ObjectLookup,
         #[command(flatten)]
         server: EndpointArgs,
         #[command(flatten)]
@@ -258,10 +270,10 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         check: Option<PathBuf>,
         /// With --check: the trials of each curve run again (the full count re-derives all).
-        #[arg(long, value_name = "N", default_value_t = 20)]
+        #[arg(long, value_name = "N", default_value_t = 20, requires = "check")]
         rerun: usize,
         /// With --check: run again the curves of noisy worlds too (their worlds are simulated).
-        #[arg(long)]
+        #[arg(long, requires = "check")]
         all_worlds: bool,
         #[command(flatten)]
         objects: ObjectsArgs,
@@ -289,8 +301,22 @@ pub enum Command {
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
-    /// Print the manual page (roff), from the same definitions as --help.
-    Man,
+    /// Print a manual page (roff) from the same definitions as --help: afford(1), or a
+    /// subcommand's (afford man experiment: afford-experiment(1)); --out-dir writes them all.
+    Man {
+        /// The subcommand whose page is printed (default: the top page, afford(1)).
+        subcommand: Option<String>,
+        /// Write every page into this folder (afford.1, afford-experiment.1, ...) instead.
+        #[arg(long, value_name = "DIR", conflicts_with = "subcommand")]
+        out_dir: Option<PathBuf>,
+    },
+    /// Write the shipped ontology/ and queries/ into DIR for a user to edit, then run with
+    /// --ontology DIR/ontology --queries DIR/queries (existing files are never overwritten).
+    Init {
+        /// The folder to write into (created if absent).
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
     /// Write what the store holds (ontology and knowledge) as Turtle, N-Triples, RDF/XML or OWL
     /// functional syntax, by extension.
     Export {
@@ -323,6 +349,16 @@ pub struct ObjectsArgs {
     pub objects: Option<String>,
 }
 
+/// Where a command looking at one object finds it: any loaded object by default, or those of
+/// one catalogue (a file's objects are loaded beside the ontology).
+#[derive(Debug, Clone, Args)]
+pub struct ObjectLookup {
+    /// Find --object among this catalogue's objects: a name (lab, ycb) or an ontology file,
+    /// loaded beside the ontology (default: every loaded object, whatever its catalogue).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub objects: Option<String>,
+}
+
 /// Which objects an experiment visits: one catalogue, or a transfer from one to another.
 #[derive(Debug, Clone, Args)]
 pub struct VisitArgs {
@@ -347,13 +383,28 @@ pub struct WorldArgs {
     #[arg(long, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// Standard deviation of the object's position error, in metres (with --noise-seed).
-    #[arg(long, value_name = "M", default_value_t = 0.005)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.005,
+        requires = "noise_seed"
+    )]
     pub position_noise: f64,
     /// Standard deviation of the object's yaw error, in degrees (with --noise-seed).
-    #[arg(long, value_name = "DEG", default_value_t = 5.0)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 5.0,
+        requires = "noise_seed"
+    )]
     pub yaw_noise: f64,
     /// Relative standard deviation of the friction coefficient (with --noise-seed).
-    #[arg(long, value_name = "FRACTION", default_value_t = 0.1)]
+    #[arg(
+        long,
+        value_name = "FRACTION",
+        default_value_t = 0.1,
+        requires = "noise_seed"
+    )]
     pub friction_noise: f64,
     #[command(flatten)]
     pub hand: HandArgs,
@@ -375,7 +426,7 @@ pub struct NoiseArgs {
     /// 5°, 10 % friction), seeded from --seed.
     #[arg(long, value_name = "LEVEL", default_value = "0")]
     pub noise: String,
-    /// Noisy episodes simulated per object and grasp (with --noise); an attempt draws one.
+    /// Noisy episodes simulated per object and grasp (with --noise 1-3); an attempt draws one.
     #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
     pub episodes: usize,
 }

@@ -17,7 +17,7 @@ use afford::experiment::world;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::policy::voting::{Terms, Ties};
-use afford::session::{Session, SessionOptions};
+use afford::session::SessionOptions;
 use afford::simulation::{EpisodeConfig, Noise};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -44,9 +44,9 @@ fn hand_config(hand: &Hand) -> EpisodeConfig {
 }
 
 /// A progress bar on a terminal's standard error; hidden otherwise.
-fn progress_bar(length: usize, what: &str) -> ProgressBar {
+pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(length as u64);
-    if std::io::stderr().is_terminal() {
+    if std::io::stderr().is_terminal() && length > 0 {
         bar.set_draw_target(ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
@@ -194,6 +194,8 @@ pub struct ExperimentArgs {
     pub server: super::args::EndpointArgs,
     pub run_id: Option<String>,
     pub robots: Option<usize>,
+    /// Print the developer's figures (time per attempt by stage).
+    pub verbose: bool,
 }
 
 fn approach_of(arg: ApproachArg) -> Approach {
@@ -256,7 +258,14 @@ pub fn figures(
         );
     }
     let hand = session.hands.select(hand)?;
-    let nominal = worlds::visits(&session, None, &hand_config(&hand), 0, episodes, seed)?;
+    let nominal = worlds::visits(
+        &session,
+        None,
+        &hand_config(&hand),
+        0,
+        (episodes, seed),
+        false,
+    )?;
     given.insert(WorldKey::NOMINAL, nominal);
     let hand_ids: Vec<String> = session.hands.entries.iter().map(|h| h.id.clone()).collect();
     // The transfer figure when the YCB catalogue is loaded beside the lab's.
@@ -320,7 +329,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     check_outputs(&paths)?;
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let started = afford::evidence::start_time()?;
-    let session = Session::open(&SessionOptions {
+    let session = super::open(&SessionOptions {
         visit: args.visit.clone(),
         ..options(inputs, &[])
     })?;
@@ -367,8 +376,8 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             args.outcomes.as_deref(),
             &hand_config(&hand),
             level,
-            args.noise.episodes,
-            args.seed,
+            (args.noise.episodes, args.seed),
+            args.verbose,
         )
     })?;
     let factory = |approach| RunnerFactory {
@@ -551,9 +560,11 @@ fn curve_text(
     }
     let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
     let last = result.curve.points.len();
-    out += &format!(
-        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
-    );
+    if args.verbose {
+        out += &format!(
+            "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+        );
+    }
     out += &format!(
         "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
         result.curve.mean_over(2, last),

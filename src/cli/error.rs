@@ -71,6 +71,27 @@ pub enum CliError {
         /// Why.
         reason: &'static str,
     },
+    /// A flag that would change nothing in the command given.
+    WithoutEffect {
+        /// The flag and what makes it idle ("--terms with --approach ontology").
+        flag: String,
+        /// Why it has no effect.
+        reason: String,
+    },
+    /// An input the command needs and was not given.
+    Missing {
+        /// The command.
+        command: &'static str,
+        /// What is missing, by its flag.
+        what: &'static str,
+    },
+    /// `afford init` would write over an existing file.
+    InitExists {
+        /// The files already there.
+        paths: Vec<PathBuf>,
+    },
+    /// `afford man SUBCOMMAND` naming no subcommand.
+    UnknownPage(afford::domain::UnknownName),
     /// The worker threads could not be started: the engine's failure, not the input's.
     Threads {
         /// The thread pool's error.
@@ -157,6 +178,19 @@ impl fmt::Display for CliError {
                 write!(f, "--graph {iri}: expected an absolute IRI ({message})")
             }
             CliError::NotWithEndpoint { flags, reason } => write!(f, "{flags}: {reason}"),
+            CliError::WithoutEffect { flag, reason } => write!(f, "{flag}: {reason}"),
+            CliError::Missing { command, what } => write!(f, "{command}: expected {what}"),
+            CliError::InitExists { paths } => write!(
+                f,
+                "init: {} already exist(s): expected a folder without ontology/ and queries/ files \
+                 of the same names (nothing was written)",
+                paths
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            CliError::UnknownPage(name) => write!(f, "man: {name}"),
             CliError::Threads { error } => {
                 write!(f, "--threads: cannot start the worker threads: {error}")
             }

@@ -39,7 +39,7 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
     use afford::policy::voting::VotingPolicy;
     use serde_json::json;
     let session = knowledge.open(inputs)?;
-    let object_view = &worlds::perceived_object(&session, outcomes, object)?;
+    let object_view = &worlds::perceived_object(&session, outcomes, knowledge.lookup, object)?;
     let names = |grasps: &mut dyn Iterator<Item = &Grasp>| -> Vec<String> {
         grasps.map(|g| g.to_string()).collect()
     };

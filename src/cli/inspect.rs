@@ -1,12 +1,11 @@
 //! The commands that look at one object: one simulated episode, and its voting table.
 
-use super::args::{Inputs, ReportFormat, VotingArgs, WorldArgs};
+use super::args::{Inputs, ObjectLookup, ReportFormat, VotingArgs, WorldArgs};
 use super::outputs::{check_outputs, is_stdout, write_outputs};
 use super::records::{Cell, Records, fixed, json_text};
 use super::{options, report, worlds};
 use afford::Error;
 use afford::domain::{Force, Grasp, Region};
-use afford::session::Session;
 use afford::simulation;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -18,7 +17,7 @@ pub fn simulate(
     force: &str,
     render: Option<&Path>,
     format: ReportFormat,
-    world: &WorldArgs,
+    (world, lookup): (&WorldArgs, &ObjectLookup),
     inputs: &Inputs,
 ) -> Result<(), Error> {
     let region: Region = region.parse()?;
@@ -35,9 +34,11 @@ pub fn simulate(
         }
         check_outputs(&[path])?;
     }
-    let session = Session::open(&options(inputs, &[]))?;
-    // Any loaded object, whatever its catalogue.
-    let entry = session.objects.find(object)?;
+    let session = super::open(&afford::session::SessionOptions {
+        visit: super::visit::lookup_choices(lookup),
+        ..options(inputs, &[])
+    })?;
+    let (_, entry) = super::visit::find_object(&session, lookup, object)?;
     let model = entry.model()?;
     let hand = session.hands.select(world.hand.hand.as_deref())?;
     let mut config = super::commands::episode_config(world, &hand);
@@ -135,7 +136,8 @@ pub fn vote(
     use afford::policy::{Perceived, Situation};
     let voting_options = super::commands::policy_options(false, voting)?;
     let session = knowledge.open(inputs)?;
-    let perceived: &Perceived = &worlds::perceived_object(&session, outcomes, object)?;
+    let perceived: &Perceived =
+        &worlds::perceived_object(&session, outcomes, knowledge.lookup, object)?;
     let policy = VotingPolicy::new(
         &session.queries,
         voting_options.terms,

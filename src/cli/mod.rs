@@ -4,11 +4,15 @@ pub mod args;
 mod commands;
 mod error;
 mod explain;
+pub mod flags;
+mod init;
 mod inspect;
+mod manual;
 mod objects;
 mod outputs;
 mod records;
 pub(crate) mod server;
+mod sources;
 mod trust;
 mod visit;
 mod worlds;
@@ -26,30 +30,48 @@ use std::io::Write;
 use std::path::Path;
 
 /// Run a parsed command line; the exit status comes from the error's kind.
-pub fn run(cli: Cli) -> Result<(), CliError> {
-    match cli.command {
+pub fn run(cli: Cli, given: &flags::Given) -> Result<(), CliError> {
+    for note in flags::check(&cli.command, given)? {
+        eprintln!("afford: note: {note}");
+    }
+    let verbose = cli.verbose;
+    let result = dispatch(cli.command, verbose);
+    if result.is_ok()
+        && let Some(line) = sources::take()
+    {
+        eprintln!("afford: {line}");
+    }
+    result
+}
+
+fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
+    match command {
         Command::Check { paths } => run_check(&paths),
-        Command::Verify(args) => trust::verify(&args).map_err(CliError::from),
-        Command::Disagree(args) => trust::disagree(&args).map_err(CliError::from),
+        Command::Verify(args) => trust::verify(&args),
+        Command::Disagree(args) => trust::disagree(&args),
         Command::Query {
             file,
             expression,
             data,
             format,
             list,
+            show,
             server,
             inputs,
-        } => run_query(
-            QueryArgs {
-                file: file.as_deref(),
-                expression: expression.as_deref(),
-                data: &data,
-                format,
-                list,
-                server: &server,
-            },
-            &inputs,
-        ),
+        } => match show {
+            Some(name) => show_query(&name, &inputs),
+            None => run_query(
+                QueryArgs {
+                    file: file.as_deref(),
+                    expression: expression.as_deref(),
+                    data: &data,
+                    format,
+                    list,
+                    server: &server,
+                },
+                &inputs,
+            ),
+        },
         Command::Export {
             out,
             data,
@@ -81,6 +103,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             render,
             format,
             world,
+            objects: lookup,
             inputs,
         } => inspect::simulate(
             &objects::object_id(&object),
@@ -88,7 +111,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             &force,
             render.as_deref(),
             format,
-            &world,
+            (&world, &lookup),
             &inputs,
         )
         .map_err(CliError::from),
@@ -151,6 +174,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 server,
                 run_id,
                 robots,
+                verbose,
             },
             &inputs,
         ),
@@ -160,6 +184,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             voting,
             seed,
             outcomes,
+            objects: lookup,
             format,
             server,
             inputs,
@@ -168,6 +193,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             server::Knowledge {
                 data: &data,
                 server: &server,
+                lookup: &lookup,
             },
             &voting,
             seed,
@@ -184,6 +210,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             seed,
             format,
             outcomes,
+            objects: lookup,
             server,
             inputs,
         } => explain::explain(
@@ -192,6 +219,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 knowledge: server::Knowledge {
                     data: &data,
                     server: &server,
+                    lookup: &lookup,
                 },
                 approach,
                 voting: &voting,
@@ -242,21 +270,16 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             print(&out);
             Ok(())
         }
-        Command::Man => {
-            let mut out = Vec::new();
-            clap_mangen::Man::new(Cli::command())
-                .render(&mut out)
-                .map_err(|error| Error::Write {
-                    path: "standard output".to_owned(),
-                    error,
-                })?;
-            print(&out);
-            Ok(())
-        }
+        Command::Man {
+            subcommand,
+            out_dir,
+        } => manual::man(subcommand.as_deref(), out_dir.as_deref()),
+        Command::Init { dir } => init::init(&dir),
     }
 }
 
-/// clap's error as one line: its message, and its tip when it has one (a similar name).
+/// clap's error as one line: its message, the arguments it lists (those missing), and its tip
+/// when it has one (a similar name).
 pub fn usage_error_line(error: &clap::Error) -> String {
     let text = error.render().to_string();
     let mut lines = text.lines();
@@ -266,19 +289,59 @@ pub fn usage_error_line(error: &clap::Error) -> String {
         .trim_start_matches("error: ")
         .to_owned();
     let mut line = first;
+    let mut listed: Vec<&str> = Vec::new();
     let mut tips: Vec<&str> = Vec::new();
-    for rest in lines.map(str::trim) {
+    for raw in lines {
+        let rest = raw.trim();
         if rest.starts_with("[possible values") {
             line = format!("{line} {rest}");
         } else if let Some(tip) = rest.strip_prefix("tip: ") {
             tips.push(tip);
+        } else if raw.starts_with("  ") && !rest.is_empty() && tips.is_empty() {
+            // The indented list after "the following required arguments were not provided:".
+            listed.push(rest);
+        } else if rest.starts_with("Usage:") {
+            break;
         }
+    }
+    if !listed.is_empty() {
+        line = format!("{} {}", line, listed.join(", "));
     }
     if tips.is_empty() {
         line
     } else {
         format!("{line} ({})", tips.join("; "))
     }
+}
+
+/// Print a shipped query's text (`afford query --show NAME`): an override's under --queries.
+fn show_query(name: &str, inputs: &Inputs) -> Result<(), CliError> {
+    let shipped = name.strip_prefix("queries/").unwrap_or(name);
+    let source = match &inputs.queries {
+        Some(folder) => {
+            afford::session::check_queries_folder(folder)?;
+            QuerySource::from_folder(folder)
+        }
+        None => QuerySource::embedded(),
+    };
+    if !queries::EMBEDDED.iter().any(|(path, _)| *path == shipped) {
+        return Err(Error::from(afford::domain::UnknownName::new(
+            "shipped query",
+            name,
+            queries::EMBEDDED.iter().map(|(path, _)| *path),
+        ))
+        .into());
+    }
+    let (_, text) = source.text(shipped)?;
+    print(text.as_bytes());
+    Ok(())
+}
+
+/// Open the engine's session, its sources remembered for the run's last line.
+pub(crate) fn open(options: &SessionOptions) -> Result<Session, Error> {
+    let session = Session::open(options)?;
+    sources::record(&session.sources);
+    Ok(session)
 }
 
 pub(crate) fn options(inputs: &Inputs, data: &[std::path::PathBuf]) -> SessionOptions {
@@ -309,7 +372,7 @@ pub(crate) fn print(bytes: &[u8]) {
 
 fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
     // Opened unchecked: check reports every problem itself.
-    let session = Session::open(&SessionOptions {
+    let session = open(&SessionOptions {
         ontology: paths.to_vec(),
         unchecked: true,
         ..SessionOptions::default()
@@ -411,9 +474,7 @@ fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
     let answer = match server::endpoint(server)? {
         Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
         Some(endpoint) => server::query(&endpoint, &query, inputs)?,
-        None => Session::open(&options(inputs, data))?
-            .store
-            .run(&query, &[])?,
+        None => open(&options(inputs, data))?.store.run(&query, &[])?,
     };
     let output = match format {
         Format::Table => OutputFormat::Table,
@@ -536,7 +597,7 @@ fn run_export(
     let store = match server::endpoint(server)? {
         Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
         Some(endpoint) => server::store_of(&endpoint, graphs, inputs)?,
-        None => Session::open(&options(inputs, data))?.store,
+        None => open(&options(inputs, data))?.store,
     };
     let bytes = match format {
         Some(format) => store.serialize(graphs, format)?,

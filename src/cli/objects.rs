@@ -7,7 +7,7 @@ use super::{options, report};
 use afford::Error;
 use afford::catalogues::{self, CatalogueChoice};
 use afford::domain::Region;
-use afford::session::{Session, SessionOptions};
+use afford::session::SessionOptions;
 
 /// The identifier an object argument names: `coke-small`, or the same object as query output
 /// shows it (`obj:coke-small`, `<https://w3id.org/afford/objects#coke-small>`).
@@ -34,7 +34,7 @@ pub fn object_id(given: &str) -> String {
 /// List the objects of a catalogue (or all) in the chosen format.
 pub fn list(objects: &str, format: ReportFormat, inputs: &Inputs) -> Result<(), Error> {
     let choice = (objects != "all").then(|| CatalogueChoice::parse(objects));
-    let session = Session::open(&SessionOptions {
+    let session = super::open(&SessionOptions {
         visit: choice.iter().cloned().collect(),
         ..options(inputs, &[])
     })?;

@@ -14,14 +14,7 @@ use std::path::PathBuf;
 
 /// The SPARQL files a command without a session runs: as `Session::open` chooses them.
 fn query_source(inputs: &Inputs) -> afford::store::queries::QuerySource {
-    use afford::store::queries::QuerySource;
-    match &inputs.queries {
-        Some(folder) => QuerySource::from_folder(folder),
-        None if std::path::Path::new("queries").is_dir() && inputs.ontology.is_empty() => {
-            QuerySource::from_folder("queries")
-        }
-        None => QuerySource::embedded(),
-    }
+    afford::session::query_source(inputs.queries.as_deref(), &inputs.ontology)
 }
 
 /// The server named by the flags, if any.
@@ -151,7 +144,7 @@ pub(super) fn push(
             })
         })
         .transpose()?;
-    let session = Session::open(&options(inputs, files))?;
+    let session = super::open(&options(inputs, files))?;
     let pushed = served::push(&session, &endpoint, graph.as_ref())?;
     let mut out = String::new();
     for (graph, triples) in &pushed.graphs {
@@ -217,12 +210,17 @@ pub(crate) struct Knowledge<'a> {
     pub data: &'a [PathBuf],
     /// The server, if any.
     pub server: &'a EndpointArgs,
+    /// Where the command's object is looked up (`--objects`).
+    pub lookup: &'a super::args::ObjectLookup,
 }
 
 impl Knowledge<'_> {
     /// Open the session over the files, then add the server's knowledge.
     pub(crate) fn open(&self, inputs: &Inputs) -> Result<Session, afford::Error> {
-        let session = Session::open(&options(inputs, self.data))?;
+        let session = super::open(&afford::session::SessionOptions {
+            visit: super::visit::lookup_choices(self.lookup),
+            ..options(inputs, self.data)
+        })?;
         let endpoint = match endpoint(self.server) {
             Ok(Some(endpoint)) => endpoint,
             Ok(None) => return Ok(session),

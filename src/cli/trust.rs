@@ -8,20 +8,25 @@ use std::time::Instant;
 
 use afford::Error;
 use afford::catalogues::CatalogueChoice;
-use afford::session::{Session, SessionOptions};
+use afford::session::SessionOptions;
 use afford::simulation::EpisodeConfig;
 use afford::verify::{self, Level, VerifyOptions};
 use clap::{Args, ValueEnum};
 
 use super::args::{HandArgs, Inputs, ObjectsArgs};
+use super::error::CliError;
 use super::outputs::write_outputs;
 
 /// `afford verify`'s options.
 #[derive(Debug, Clone, Args)]
 pub struct VerifyArgs {
-    /// The knowledge base whose claims are re-tested (as `experiment --save-kb` writes it).
+    /// The knowledge base whose claims are re-tested (as `experiment --save-kb` writes it);
+    /// the same as --data KB.
     #[arg(value_name = "KB")]
-    pub kb: PathBuf,
+    pub kb: Option<PathBuf>,
+    /// The knowledge base whose claims are re-tested.
+    #[arg(long = "data", value_name = "KB", conflicts_with = "kb")]
+    pub data: Option<PathBuf>,
     /// Noisy episodes per claim and catalogue object (at --noise 0 the world is deterministic
     /// and one episode is run).
     #[arg(long, value_name = "K", default_value_t = 8)]
@@ -72,22 +77,28 @@ pub enum FailOn {
 }
 
 /// Run `afford verify`.
-pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
+pub fn verify(args: &VerifyArgs) -> Result<(), CliError> {
     let started = Instant::now();
+    let Some(kb) = args.data.as_ref().or(args.kb.as_ref()) else {
+        return Err(CliError::Missing {
+            command: "verify",
+            what: "a knowledge base: --data KB (or KB as an argument)",
+        });
+    };
     let noise = afford::experiment::world::parse_noise_level(&args.noise)?;
     let formats = args
         .output
         .iter()
         .map(|path| format_of(path).map(|f| (path.as_path(), f)))
         .collect::<Result<Vec<_>, _>>()?;
-    let session = Session::open(&SessionOptions {
+    let session = super::open(&SessionOptions {
         visit: args
             .objects
             .objects
             .iter()
             .map(|t| CatalogueChoice::parse(t))
             .collect(),
-        ..super::options(&args.inputs, std::slice::from_ref(&args.kb))
+        ..super::options(&args.inputs, std::slice::from_ref(kb))
     })?;
     let hand = session.hands.select(args.hand.hand.as_deref())?;
     let base = EpisodeConfig {
@@ -122,14 +133,14 @@ pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
     eprintln!(
         "afford: verified {} claims of {} on {} objects with hand {}: ERROR {errors}, WARN {warnings}, INFO {infos} (noise {noise}, {} episodes each, seed {}; {:.1} s)",
         report.claims.len(),
-        args.kb.display(),
+        kb.display(),
         session.catalogue.objects.len(),
         hand.id,
         if noise == 0 { 1 } else { args.episodes },
         args.seed,
         started.elapsed().as_secs_f64()
     );
-    gate("verify", args.fail_on, report.worst())
+    Ok(gate("verify", args.fail_on, report.worst())?)
 }
 
 /// `afford disagree`'s options.
@@ -138,6 +149,9 @@ pub struct DisagreeArgs {
     /// A knowledge base (as `experiment --save-kb` or `dataset --ttl` writes it; repeatable).
     #[arg(long = "data", value_name = "KB")]
     pub data: Vec<PathBuf>,
+    /// Knowledge bases given as arguments: the same as --data.
+    #[arg(value_name = "KB")]
+    pub kb: Vec<PathBuf>,
     /// The report's form on standard output (when no --output is given): a block per
     /// disagreement, or a row each.
     #[arg(long, value_enum, default_value_t = DisagreeFormat::Table)]
@@ -166,14 +180,22 @@ pub enum DisagreeFormat {
 }
 
 /// Run `afford disagree`.
-pub fn disagree(args: &DisagreeArgs) -> Result<(), Error> {
+pub fn disagree(args: &DisagreeArgs) -> Result<(), CliError> {
     let started = Instant::now();
+    let data: Vec<PathBuf> = args.data.iter().chain(&args.kb).cloned().collect();
+    if data.is_empty() {
+        return Err(CliError::Missing {
+            command: "disagree",
+            what: "a knowledge base: --data KB (or KB as an argument), as experiment --save-kb \
+                   or dataset --ttl writes it",
+        });
+    }
     let formats = args
         .output
         .iter()
         .map(|path| format_of(path).map(|f| (path.as_path(), f)))
         .collect::<Result<Vec<_>, _>>()?;
-    let session = Session::open(&super::options(&args.inputs, &args.data))?;
+    let session = super::open(&super::options(&args.inputs, &data))?;
     let documents: Vec<&afford::ontology::load::Document> =
         session.data.iter().chain(&session.documents).collect();
     let report = afford::disagree::disagreements(&session.store, &session.queries, &documents)?;
@@ -198,18 +220,14 @@ pub fn disagree(args: &DisagreeArgs) -> Result<(), Error> {
         write_outputs(&files)?;
     }
     let (errors, warnings, infos) = report.counts();
-    let files: Vec<String> = args.data.iter().map(|p| p.display().to_string()).collect();
+    let files: Vec<String> = data.iter().map(|p| p.display().to_string()).collect();
     eprintln!(
         "afford: {} disagreements in {}: ERROR {errors}, WARN {warnings}, INFO {infos} ({:.1} s)",
         report.disagreements.len(),
-        if files.is_empty() {
-            "no knowledge base (no --data)".to_owned()
-        } else {
-            files.join(", ")
-        },
+        files.join(", "),
         started.elapsed().as_secs_f64()
     );
-    gate("disagree", args.fail_on, report.worst())
+    Ok(gate("disagree", args.fail_on, report.worst())?)
 }
 
 /// Exit 1 (a `Refuted` error) when the worst row is at the `--fail-on` level or worse.

@@ -1,7 +1,7 @@
 //! Which catalogues a command visits (`--objects`, `--train`, `--test`) and how a transfer's
 //! comparison is printed.
 
-use super::args::{Inputs, ObjectsArgs, VisitArgs};
+use super::args::{Inputs, ObjectLookup, ObjectsArgs, VisitArgs};
 use super::options;
 use afford::Error;
 use afford::catalogues::CatalogueChoice;
@@ -17,9 +17,38 @@ pub fn visit_choices(visit: &VisitArgs) -> Vec<CatalogueChoice> {
         .collect()
 }
 
+/// The catalogue `--objects` names for a command looking at one object (none: every object).
+pub fn lookup_choices(lookup: &ObjectLookup) -> Vec<CatalogueChoice> {
+    lookup
+        .objects
+        .iter()
+        .map(|t| CatalogueChoice::parse(t))
+        .collect()
+}
+
+/// The object `id` among those `--objects` names when given, else among every loaded object.
+pub fn find_object<'s>(
+    session: &'s Session,
+    lookup: &ObjectLookup,
+    id: &str,
+) -> Result<(usize, &'s afford::catalogue::CatalogueObject), Error> {
+    let catalogue = if lookup.objects.is_some() {
+        &session.catalogue
+    } else {
+        &session.objects
+    };
+    let entry = catalogue.find(id)?;
+    let index = catalogue
+        .objects
+        .iter()
+        .position(|o| o.id == entry.id)
+        .unwrap_or(0);
+    Ok((index, entry))
+}
+
 /// The session with the `--objects` catalogue as the visited one.
 pub fn session_visiting(inputs: &Inputs, objects: &ObjectsArgs) -> Result<Session, Error> {
-    Session::open(&SessionOptions {
+    super::open(&SessionOptions {
         visit: objects
             .objects
             .iter()

@@ -25,8 +25,8 @@ pub fn visits(
     outcomes: Option<&Path>,
     config: &EpisodeConfig,
     level: u8,
-    episodes: usize,
-    seed: u64,
+    (episodes, seed): (usize, u64),
+    verbose: bool,
 ) -> Result<Visits, CliError> {
     if let Some(path) = outcomes {
         if level > 0 {
@@ -38,8 +38,15 @@ pub fn visits(
         return Ok(Visits::table(read_table(session, path)?));
     }
     let started = std::time::Instant::now();
-    let visits = Visits::simulated(&session.catalogue, config, level, episodes, seed)?;
-    if level > 0 {
+    let total = session.catalogue.objects.len() * Grasp::ALL.len() * episodes;
+    // The bar shows only for a noisy world's bank (a nominal world is simulated in a moment).
+    let bar = super::commands::progress_bar(if level > 0 { total } else { 0 }, "noisy episodes");
+    let visits =
+        Visits::simulated_with(&session.catalogue, config, level, (episodes, seed), &|| {
+            bar.inc(1)
+        })?;
+    bar.finish_and_clear();
+    if level > 0 && verbose {
         eprintln!(
             "afford: noise {level}: {} episodes simulated in {:.2} s",
             visits.ids.len() * Grasp::ALL.len() * episodes,
@@ -50,27 +57,18 @@ pub fn visits(
 }
 
 /// The object with this identifier, as the policies perceive it: from the table when one is
-/// given, else from the catalogue.
+/// given, else among the objects `--objects` names (every loaded object by default).
 pub fn perceived_object(
     session: &Session,
     outcomes: Option<&Path>,
+    lookup: &super::args::ObjectLookup,
     id: &str,
 ) -> Result<Perceived, Error> {
-    let visits = match outcomes {
-        Some(path) => Visits::table(read_table(session, path)?),
-        None => {
-            let entry = session.catalogue.find(id)?;
-            let index = session
-                .catalogue
-                .objects
-                .iter()
-                .position(|o| o.id == entry.id)
-                .unwrap_or(0);
-            return Ok(
-                afford::experiment::perceive_catalogue(&session.catalogue)?.swap_remove(index)
-            );
-        }
+    let Some(path) = outcomes else {
+        let (index, entry) = super::visit::find_object(session, lookup, id)?;
+        return afford::experiment::perceive(entry, index);
     };
+    let visits = Visits::table(read_table(session, path)?);
     let index = visits.ids.iter().position(|o| o == id).ok_or_else(|| {
         afford::domain::UnknownName::new("object", id, visits.ids.iter().map(String::as_str))
     })?;

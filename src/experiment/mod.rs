@@ -284,18 +284,24 @@ pub fn perceive_catalogue(catalogue: &Catalogue) -> Result<Vec<Perceived>, Error
         .objects
         .iter()
         .enumerate()
-        .map(|(index, object)| {
-            object.shape_kind()?;
-            let (Some(shape), Some(size)) = (object.shape.clone(), object.size.clone()) else {
-                return Err(crate::catalogue::CatalogueError {
-                    iri: object.iri.as_str().to_owned(),
-                    message: "expected a shape and a size".to_owned(),
-                }
-                .into());
-            };
-            Ok(Perceived { index, shape, size })
-        })
+        .map(|(index, object)| perceive(object, index))
         .collect()
+}
+
+/// One object as the policies perceive it (its shape and size), the `index`-th of its catalogue.
+pub fn perceive(
+    object: &crate::catalogue::CatalogueObject,
+    index: usize,
+) -> Result<Perceived, Error> {
+    object.shape_kind()?;
+    let (Some(shape), Some(size)) = (object.shape.clone(), object.size.clone()) else {
+        return Err(crate::catalogue::CatalogueError {
+            iri: object.iri.as_str().to_owned(),
+            message: "expected a shape and a size".to_owned(),
+        }
+        .into());
+    };
+    Ok(Perceived { index, shape, size })
 }
 
 /// Run the protocol in parallel. `make_runner` builds one runner per worker thread (each with its

@@ -53,6 +53,17 @@ impl Visits {
         episodes: usize,
         seed: u64,
     ) -> Result<Visits, Error> {
+        Self::simulated_with(catalogue, config, level, (episodes, seed), &|| {})
+    }
+
+    /// [`Visits::simulated`], calling `progress` once per noisy episode of the bank simulated.
+    pub fn simulated_with(
+        catalogue: &Catalogue,
+        config: &EpisodeConfig,
+        level: u8,
+        (episodes, seed): (usize, u64),
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Visits, Error> {
         let noise = noise_level(level)?;
         let perceived = perceive_catalogue(catalogue)?;
         let nominal = Dataset::simulate(catalogue, config)?.outcome_table(catalogue);
@@ -60,7 +71,8 @@ impl Visits {
         let outcomes = if level == 0 {
             Outcomes::Nominal(nominal)
         } else {
-            let bank = EpisodeBank::simulate(catalogue, config, noise, seed, episodes)?;
+            let bank =
+                EpisodeBank::simulate_with(catalogue, config, noise, (seed, episodes), progress)?;
             Outcomes::Noisy { level, bank }
         };
         Ok(Visits {

@@ -92,6 +92,18 @@ impl EpisodeBank {
         seed: u64,
         episodes: usize,
     ) -> Result<Self, Error> {
+        Self::simulate_with(catalogue, base, noise, (seed, episodes), &|| {})
+    }
+
+    /// [`EpisodeBank::simulate`], calling `progress` once per episode simulated (from any
+    /// worker thread).
+    pub fn simulate_with(
+        catalogue: &Catalogue,
+        base: &EpisodeConfig,
+        noise: Noise,
+        (seed, episodes): (u64, usize),
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Self, Error> {
         if episodes == 0 {
             return Err(Error::BadValue {
                 setting: crate::error::Setting::Episodes,
@@ -121,12 +133,14 @@ impl EpisodeBank {
                     record_frames: false,
                     ..base.clone()
                 };
-                simulation::simulate(&models[object], grasp, &config)
-                    .map(|episode| episode.outcome)
-                    .map_err(|e| crate::catalogue::CatalogueError {
+                let episode = simulation::simulate(&models[object], grasp, &config);
+                progress();
+                episode.map(|episode| episode.outcome).map_err(|e| {
+                    crate::catalogue::CatalogueError {
                         iri: catalogue.objects[object].iri.as_str().to_owned(),
                         message: e.to_string(),
-                    })
+                    }
+                })
             })
             .collect::<Result<Vec<Outcome>, crate::catalogue::CatalogueError>>()?;
         let per_object = Grasp::ALL.len() * episodes;

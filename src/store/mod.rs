@@ -8,6 +8,7 @@ pub mod export;
 pub mod queries;
 pub mod remote;
 pub mod results;
+mod syntax;
 #[cfg(test)]
 mod transaction_tests;
 
@@ -147,11 +148,16 @@ fn position_text(position: &Option<Position>) -> String {
 }
 
 impl StoreError {
-    /// A syntax error from oxigraph's SPARQL parser, with the position taken out of its message.
-    pub fn syntax(source_name: &str, error: &oxigraph::sparql::SparqlSyntaxError) -> Self {
-        let text = error.to_string();
+    /// A syntax error from oxigraph's SPARQL parser, with the position taken out of its message
+    /// and its list of expected tokens made short (what stands there, and what could).
+    pub fn syntax(
+        source_name: &str,
+        text: &str,
+        error: &oxigraph::sparql::SparqlSyntaxError,
+    ) -> Self {
+        let shown = error.to_string();
         // The parser's message reads "error at LINE:COLUMN: expected ...".
-        let (position, message) = match text.strip_prefix("error at ") {
+        let (position, message) = match shown.strip_prefix("error at ") {
             Some(rest) => match rest.split_once(": ") {
                 Some((place, message)) => {
                     let position = place.split_once(':').and_then(|(line, column)| {
@@ -162,12 +168,14 @@ impl StoreError {
                     });
                     (position, message.to_owned())
                 }
-                None => (None, text.clone()),
+                None => (None, shown.clone()),
             },
-            None => (None, text.clone()),
+            None => (None, shown.clone()),
         };
         // One line: the parser's list of expected tokens spans lines and can run long.
-        let mut message = message.split_whitespace().collect::<Vec<_>>().join(" ");
+        let message = message.split_whitespace().collect::<Vec<_>>().join(" ");
+        let found = position.map(|p| found_at(text, p));
+        let mut message = syntax::short_expectation(&message, found.as_deref());
         if message.chars().count() > 160 {
             message = message.chars().take(160).collect::<String>() + " …";
         }
@@ -186,6 +194,30 @@ impl StoreError {
     }
 }
 
+/// What stands at a place of a text: a word, one character, or the end.
+fn found_at(text: &str, position: Position) -> String {
+    let Some(line) = text.lines().nth(position.line.saturating_sub(1) as usize) else {
+        return "the end of the text".to_owned();
+    };
+    let rest: String = line
+        .chars()
+        .skip(position.column.saturating_sub(1) as usize)
+        .collect();
+    let rest = rest.trim_start();
+    let word: String = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || matches!(c, '_' | ':' | '?' | '$'))
+        .collect();
+    match (word.is_empty(), rest.chars().next()) {
+        (false, _) => format!("'{word}'"),
+        (true, Some(c)) => format!("'{c}'"),
+        (true, None) if text.lines().count() <= position.line as usize => {
+            "the end of the text".to_owned()
+        }
+        (true, None) => "the end of the line".to_owned(),
+    }
+}
+
 /// A SPARQL query parsed once, named for the file it came from.
 #[derive(Clone)]
 pub struct Query {
@@ -201,7 +233,7 @@ impl Query {
     pub fn parse(source_name: &str, text: &str) -> Result<Self, StoreError> {
         let mut prepared = SparqlEvaluator::new()
             .parse_query(text)
-            .map_err(|e| StoreError::syntax(source_name, &e))?;
+            .map_err(|e| StoreError::syntax(source_name, text, &e))?;
         if prepared.dataset().is_default_dataset() {
             prepared.dataset_mut().set_default_graph_as_union();
         }
@@ -228,7 +260,7 @@ impl Update {
     pub fn parse(source_name: &str, text: &str) -> Result<Self, StoreError> {
         let mut prepared = SparqlEvaluator::new()
             .parse_update(text)
-            .map_err(|e| StoreError::syntax(source_name, &e))?;
+            .map_err(|e| StoreError::syntax(source_name, text, &e))?;
         for dataset in prepared.using_datasets_mut() {
             if dataset.is_default_dataset() {
                 dataset.set_default_graph_as_union();

@@ -230,6 +230,33 @@ mod tests {
         );
     }
 
+    /// The SPARQL files under `dir`, by path relative to `root`.
+    fn files_under(root: &Path, dir: &Path, found: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                files_under(root, &path, found);
+            } else if path.extension().is_some_and(|e| e == "rq" || e == "ru") {
+                let relative = path.strip_prefix(root).unwrap();
+                found.push(relative.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+
+    #[test]
+    fn every_file_of_queries_is_embedded_and_nothing_else() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("queries");
+        let mut on_disk = Vec::new();
+        files_under(&root, &root, &mut on_disk);
+        on_disk.sort();
+        let mut embedded: Vec<String> = EMBEDDED.iter().map(|(p, _)| (*p).to_owned()).collect();
+        embedded.sort();
+        assert_eq!(
+            on_disk, embedded,
+            "queries/ and EMBEDDED (src/store/queries.rs) must list the same files"
+        );
+    }
+
     #[test]
     fn every_embedded_file_parses() {
         for (path, text) in EMBEDDED {

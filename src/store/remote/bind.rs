@@ -19,7 +19,7 @@ pub fn bound_text(query: &Query, bindings: &[(&str, Term)]) -> Result<String, St
     }
     let mut parsed = spargebra::SparqlParser::new()
         .parse_query(&query.text)
-        .map_err(|e| StoreError::syntax(&query.source_name, &e))?;
+        .map_err(|e| StoreError::syntax(&query.source_name, &query.text, &e))?;
     let mut variables = Vec::new();
     let mut row = Vec::new();
     for (name, term) in bindings {
