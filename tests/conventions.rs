@@ -195,7 +195,15 @@ fn every_error_has_one_prefix_and_says_what_was_expected() {
     assert_bad_input(
         &afford_in(
             dir.path(),
-            &["experiment", "--trials", "1", "--ties", "frist"],
+            &[
+                "experiment",
+                "--approach",
+                "voting",
+                "--trials",
+                "1",
+                "--ties",
+                "frist",
+            ],
         ),
         &[
             "afford: --ties: unknown ties 'frist': expected one of random, first (did you mean 'first'?)",

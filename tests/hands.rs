@@ -116,7 +116,7 @@ fn an_unknown_hand_suggests_the_nearest() {
     assert_bad_input(
         &run,
         &[
-            "afford: unknown hand 'franka': expected one of barrett-bh8-282, franka-hand, robotiq-2f-85",
+            "afford: unknown hand 'franka': expected one of barrett-bh8-282, franka-hand, robotiq-2f-85 (did you mean 'franka-hand'?)",
         ],
         &[dir.path().join("report.md").to_str().unwrap()],
     );

@@ -469,7 +469,8 @@ pub struct VotingArgs {
     /// Voting: break ties at random among equal V, or take the first in grasp order.
     #[arg(long, value_name = "RULE", default_value = "random")]
     pub ties: String,
-    /// Voting: never repeat a grasp already tried in the visit (the paper does).
+    /// Voting: never repeat a grasp already tried in the visit (the paper's voting may repeat one
+    /// that failed).
     #[arg(long)]
     pub no_repeat: bool,
 }
