@@ -411,6 +411,8 @@ fn thompson_in_a_noisy_world_with_fixed_seed() {
         "2",
         "--out",
         csv.to_str().unwrap(),
+        // The bank's time is a developer's figure.
+        "--verbose",
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(

@@ -271,8 +271,12 @@ fn a_copied_objects_file_replaces_the_shipped_one() {
     let dir = outside();
     let shipped = std::fs::read_to_string(root().join("ontology/objects.ttl")).unwrap();
     // The copy without the medium salt box: its block runs from its name to the next object's.
-    let start = shipped.find(":saltbox-medium a owl:NamedIndividual").unwrap();
-    let end = shipped.find(":saltbox-large a owl:NamedIndividual").unwrap();
+    let start = shipped
+        .find(":saltbox-medium a owl:NamedIndividual")
+        .unwrap();
+    let end = shipped
+        .find(":saltbox-large a owl:NamedIndividual")
+        .unwrap();
     let copy = format!("{}{}", &shipped[..start], &shipped[end..]);
     std::fs::write(dir.path().join("objects.ttl"), &copy).unwrap();
     let run = afford_in(

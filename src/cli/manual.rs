@@ -84,13 +84,11 @@ mod tests {
         let top = String::from_utf8(pages[0].1.clone()).unwrap();
         let names: Vec<&str> = pages.iter().map(|(name, _)| name.as_str()).collect();
         let mut referred = 0;
-        for word in top.split(|c: char| c.is_whitespace() || c == '\\') {
+        // roff writes a hyphen as `\-`: afford\-check(1).
+        for word in top.replace("\\-", "-").split_whitespace() {
             if let Some(page) = word.strip_suffix("(1)") {
                 referred += 1;
-                let file = format!(
-                    "{}.1",
-                    page.trim_start_matches("fB").trim_start_matches('\\')
-                );
+                let file = format!("{page}.1");
                 assert!(
                     names.contains(&file.as_str()),
                     "{word}: no page {file} in {names:?}"
