@@ -48,3 +48,5 @@ mod reference;
 mod outputs;
 // Results in every output: transfer summaries in JSON and --summary, reach per hand and region.
 mod results;
+// One shape for every command, the ontology's source, init, query --show, man pages (issue 25).
+mod shape;

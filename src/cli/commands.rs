@@ -19,7 +19,7 @@ use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
 use afford::policy::voting::{Terms, Ties};
-use afford::session::{Session, SessionOptions};
+use afford::session::SessionOptions;
 use afford::simulation::{EpisodeConfig, Noise};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -46,9 +46,9 @@ fn hand_config(hand: &Hand) -> EpisodeConfig {
 }
 
 /// A progress bar on a terminal's standard error; hidden otherwise.
-fn progress_bar(length: usize, what: &str) -> ProgressBar {
+pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(length as u64);
-    if std::io::stderr().is_terminal() {
+    if std::io::stderr().is_terminal() && length > 0 {
         bar.set_draw_target(ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
@@ -203,6 +203,8 @@ pub struct ExperimentArgs {
     pub server: super::args::EndpointArgs,
     pub run_id: Option<String>,
     pub robots: Option<usize>,
+    /// Print the developer's figures (time per attempt by stage).
+    pub verbose: bool,
 }
 
 /// What a run compares its curve with, printed under it.
@@ -279,7 +281,14 @@ pub fn figures(
         );
     }
     let hand = session.hands.select(hand)?;
-    let nominal = worlds::visits(&session, None, &hand_config(&hand), 0, episodes, seed)?;
+    let nominal = worlds::visits(
+        &session,
+        None,
+        &hand_config(&hand),
+        0,
+        (episodes, seed),
+        false,
+    )?;
     given.insert(WorldKey::NOMINAL, nominal);
     let hand_ids: Vec<String> = session.hands.entries.iter().map(|h| h.id.clone()).collect();
     // The transfer figure when the YCB catalogue is loaded beside the lab's.
@@ -364,7 +373,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     }
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let started = afford::evidence::start_time()?;
-    let session = Session::open(&SessionOptions {
+    let session = super::open(&SessionOptions {
         visit: args.visit.clone(),
         ..options(inputs, &[])
     })?;
@@ -415,8 +424,8 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             args.outcomes.as_deref(),
             &hand_config(&hand),
             level,
-            args.noise.episodes,
-            args.seed,
+            (args.noise.episodes, args.seed),
+            args.verbose,
         )
     })?;
     let factory = |approach| RunnerFactory {

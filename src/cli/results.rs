@@ -198,9 +198,11 @@ pub fn curve_text(
     }
     let [choose, write, rules, outcome] = result.timings.micros_per_attempt();
     let last = result.curve.points.len();
-    out += &format!(
-        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
-    );
+    if args.verbose {
+        out += &format!(
+            "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+        );
+    }
     out += &format!(
         "mean over positions 2-{last}: {:.3} · cap_hits {} · {:.2} s\n\n",
         result.curve.mean_over(2, last),
