@@ -7,6 +7,8 @@
 //! request, which the server applies whole or not at all. Nothing is ever deleted on the server.
 
 use super::Endpoint;
+use super::index::{self, GRAPH_BASE};
+use super::skolem::skolemised;
 use crate::ontology::vocab::{ENTAILED_GRAPH, LEARNED, ONTOLOGY_GRAPH};
 use crate::store::{Graph, StoreError};
 use oxigraph::model::{
@@ -16,9 +18,6 @@ use oxigraph::store::Store;
 use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex};
-
-/// Where the server's graphs of afford live: `https://w3id.org/afford/graph/…`.
-const GRAPH_BASE: &str = "https://w3id.org/afford/graph/";
 
 /// A run's identifier: letters, digits, `-` and `_` only, as it goes into IRIs.
 pub fn check_run_id(run: &str) -> Result<(), StoreError> {
@@ -43,11 +42,6 @@ pub struct RunGraphs {
 }
 
 impl RunGraphs {
-    /// The start every graph of the run's shares.
-    pub fn prefix_of_graphs(&self) -> String {
-        format!("{GRAPH_BASE}run/{}/", self.run)
-    }
-
     /// Trial `trial`'s graph of learned knowledge (shared by a fleet's robots).
     pub fn learned(&self, trial: u64) -> NamedNode {
         NamedNode::new_unchecked(format!(
@@ -189,8 +183,15 @@ impl Remote {
             let _ = writeln!(text, "GRAPH {target} {{");
             for triple in &triples {
                 // Oxigraph's Display of a term is its N-Triples form, valid SPARQL: no text of
-                // ours or a user's is pasted unescaped.
-                let _ = writeln!(text, "{triple} .");
+                // ours or a user's is pasted unescaped. Blank nodes go as skolem IRIs.
+                let _ = writeln!(text, "{} .", skolemised(triple));
+            }
+            text.push_str("}\n");
+            // The graph's index entry travels with its knowledge (the same triples each time:
+            // a server keeps one copy), so every graph with knowledge is listed.
+            let _ = writeln!(text, "GRAPH {} {{", index::index_graph());
+            for entry in index::entry(target, graph, Some(&self.graphs.run)) {
+                let _ = writeln!(text, "{entry} .");
             }
             text.push_str("}\n");
         }
