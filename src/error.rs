@@ -100,6 +100,7 @@ impl Error {
                     | StoreError::BadEndpoint { .. }
                     | StoreError::BadRunId { .. }
                     | StoreError::RunExists { .. }
+                    | StoreError::NoSuchRun { .. }
             ),
         }
     }

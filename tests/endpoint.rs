@@ -1,116 +1,60 @@
-//! `--endpoint` against a real SPARQL 1.1 server: `oxigraph serve` (pip install oxigraph) on
-//! 127.0.0.1, a free port and a temporary location, stopped by its process id. Without
-//! `oxigraph` on PATH each test prints why and passes, unless AFFORD_REQUIRE_OXIGRAPH is set
-//! (.ci/run installs it and sets it, so that in CI they run).
+//! `--endpoint` against real SPARQL 1.1 servers: every test runs against `oxigraph serve` and
+//! against Virtuoso 7 (tests/servers.rs starts and stops them; a server that is not installed
+//! makes its tests print SKIP and pass, unless AFFORD_REQUIRE_OXIGRAPH or AFFORD_REQUIRE_VIRTUOSO
+//! is set, as .ci/run sets both). Every child process is bounded by the tests' timeout.
 
-use super::util::{Outputs, afford, curve_rows};
-use std::net::{TcpListener, TcpStream};
-use std::process::{Child, Command, Stdio};
+use super::servers::{Kind, Limits, Server, free_port};
+use super::util::{CHILD_TIMEOUT, Outputs, afford, curve_rows, output_within};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-/// A running `oxigraph serve`, stopped when dropped.
-struct Server {
-    child: Child,
-    port: u16,
-    location: std::path::PathBuf,
-    _dir: Option<tempfile::TempDir>,
-}
-
-fn oxigraph_found() -> bool {
-    let found = Command::new("oxigraph")
-        .arg("--version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !found {
-        assert!(
-            std::env::var_os("AFFORD_REQUIRE_OXIGRAPH").is_none(),
-            "AFFORD_REQUIRE_OXIGRAPH is set but `oxigraph` is not on PATH"
-        );
-        eprintln!("SKIP: `oxigraph` is not on PATH (pip install oxigraph); endpoint test not run");
-    }
-    found
-}
-
-fn free_port() -> u16 {
-    TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
-impl Server {
-    /// A server on a fresh location, or None (with a message) when oxigraph is not installed.
-    fn start() -> Option<Server> {
-        if !oxigraph_found() {
-            return None;
+/// Each test as two tests, one per server: `oxigraph::NAME` and `virtuoso::NAME`.
+macro_rules! against_both {
+    ($($name:ident),* $(,)?) => {
+        mod oxigraph {
+            $(#[test]
+            fn $name() {
+                super::$name(super::Kind::Oxigraph)
+            })*
         }
-        let dir = tempfile::tempdir().unwrap();
-        let location = dir.path().join("store");
-        Some(Server::at(&location, free_port(), Some(dir)))
-    }
-
-    fn at(location: &std::path::Path, port: u16, dir: Option<tempfile::TempDir>) -> Server {
-        let child = Command::new("oxigraph")
-            .args(["serve", "--location"])
-            .arg(location)
-            .args(["--bind", &format!("127.0.0.1:{port}")])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("oxigraph serve starts");
-        let started = Instant::now();
-        while TcpStream::connect(("127.0.0.1", port)).is_err() {
-            assert!(
-                started.elapsed() < Duration::from_secs(60),
-                "oxigraph serve did not listen on port {port}"
-            );
-            std::thread::sleep(Duration::from_millis(50));
+        mod virtuoso {
+            $(#[test]
+            fn $name() {
+                super::$name(super::Kind::Virtuoso)
+            })*
         }
-        Server {
-            child,
-            port,
-            location: location.to_path_buf(),
-            _dir: dir,
-        }
-    }
-
-    fn url(&self) -> String {
-        format!("http://127.0.0.1:{}/query", self.port)
-    }
-
-    /// Kill it (by its process id) and wait for it to be gone.
-    fn kill(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-
-    /// Start it again on the same location and port.
-    fn restart(mut self) -> Server {
-        self.kill();
-        let dir = self._dir.take();
-        Server::at(&self.location.clone(), self.port, dir)
-    }
+    };
 }
 
-impl Drop for Server {
-    fn drop(&mut self) {
-        self.kill();
-    }
+against_both!(
+    the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server,
+    a_robot_reading_the_server_learns_as_in_memory_and_a_fleet_shares,
+    four_concurrent_processes_lose_no_attempt,
+    a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts,
+    a_pushed_knowledge_base_answers_as_the_file_does,
+    the_training_set_pushed_votes_as_the_file_does,
+);
+
+/// `afford ARGS` as a command, run from the project root.
+fn afford_command(args: &[String]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_afford"));
+    command.args(args).current_dir(super::util::root());
+    command
 }
 
-/// Rows of `queries/remote/attempts.rq` as (graph, attempts, indexed attempts).
-fn attempts(url: &str) -> Vec<(String, usize, usize)> {
-    let run = afford(&[
+/// Rows of `queries/remote/attempts.rq` as (graph, attempts, indexed attempts): every run's, or
+/// one run's (`--run`).
+fn attempts(url: &str, run: Option<&str>) -> Vec<(String, usize, usize)> {
+    let mut args = vec![
         "query",
         "queries/remote/attempts.rq",
         "--endpoint",
         url,
         "--format",
         "csv",
-    ]);
+    ];
+    args.extend(run.iter().flat_map(|run| ["--run", run]));
+    let run = afford(&args);
     assert_eq!(run.status, 0, "{}", run.stderr);
     run.stdout
         .lines()
@@ -169,9 +113,8 @@ fn experiment_seeded(
     args
 }
 
-#[test]
-fn the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server() {
-    let Some(server) = Server::start() else {
+fn the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server(kind: Kind) {
+    let Some(server) = Server::start(kind) else {
         return;
     };
     let outputs = Outputs::new();
@@ -197,8 +140,9 @@ fn the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server() {
         std::fs::read_to_string(&remote).unwrap(),
     );
     assert_eq!(memory, remote, "--endpoint changed the curve");
-    let graphs = attempts(&server.url());
+    let graphs = attempts(&server.url(), None);
     assert_eq!(graphs.len(), 20, "{graphs:?}");
+    assert_eq!(attempts(&server.url(), Some("same")), graphs);
     assert!(
         graphs.iter().all(|(_, a, indexed)| a == indexed),
         "{graphs:?}"
@@ -215,9 +159,8 @@ fn the_curve_is_the_in_memory_one_and_every_attempt_is_on_the_server() {
     assert!(!std::path::Path::new(&again).exists());
 }
 
-#[test]
-fn a_robot_reading_the_server_learns_as_in_memory_and_a_fleet_shares() {
-    let Some(server) = Server::start() else {
+fn a_robot_reading_the_server_learns_as_in_memory_and_a_fleet_shares(kind: Kind) {
+    let Some(server) = Server::start(kind) else {
         return;
     };
     let outputs = Outputs::new();
@@ -248,23 +191,24 @@ fn a_robot_reading_the_server_learns_as_in_memory_and_a_fleet_shares() {
         .filter(|r| r.approach == "ontology-fleet4")
         .collect();
     assert_eq!(fleet[0].trials, 48);
-    let graphs: Vec<_> = attempts(&server.url())
-        .into_iter()
-        .filter(|(g, _, _)| g.contains("/run/four/"))
-        .collect();
+    // `--run four` reads that run's graphs only: the index lists them, the fleet of one's
+    // graphs are not among them.
+    let graphs = attempts(&server.url(), Some("four"));
+    assert!(graphs.iter().all(|(g, _, _)| g.contains("/run/four/")));
     assert_eq!(graphs.len(), 12, "one shared graph per trial: {graphs:?}");
+    assert_eq!(attempts(&server.url(), None).len(), 24);
     let held: usize = graphs.iter().map(|(_, a, _)| a).sum();
     let fleet_attempts: f64 = fleet.iter().map(|r| r.mean * r.trials as f64).sum();
     assert_eq!(held, fleet_attempts.round() as usize);
 }
 
-#[test]
-fn four_concurrent_processes_lose_no_attempt() {
-    let Some(server) = Server::start() else {
+fn four_concurrent_processes_lose_no_attempt(kind: Kind) {
+    let Some(server) = Server::start(kind) else {
         return;
     };
     let outputs = Outputs::new();
-    let children: Vec<(String, Child)> = (0..4)
+    // Four processes at once, each waited for on a thread of its own within the timeout.
+    let runs: Vec<(String, std::thread::JoinHandle<std::process::Output>)> = (0..4)
         .map(|robot| {
             let out = outputs.path(&format!("robot{robot}.csv"));
             let seed = (robot + 10).to_string();
@@ -277,19 +221,15 @@ fn four_concurrent_processes_lose_no_attempt() {
                 &out,
                 &["--threads", "1"],
             );
-            let child = Command::new(env!("CARGO_BIN_EXE_afford"))
-                .args(&args)
-                .current_dir(super::util::root())
-                .stdout(Stdio::null())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap();
+            let child = std::thread::spawn(move || {
+                output_within(&mut afford_command(&args), CHILD_TIMEOUT)
+            });
             (out, child)
         })
         .collect();
     let mut reported = 0;
-    for (out, child) in children {
-        let output = child.wait_with_output().unwrap();
+    for (out, child) in runs {
+        let output = child.join().unwrap();
         assert!(
             output.status.success(),
             "{}",
@@ -297,7 +237,7 @@ fn four_concurrent_processes_lose_no_attempt() {
         );
         reported += counted(&std::fs::read_to_string(out).unwrap());
     }
-    let graphs = attempts(&server.url());
+    let graphs = attempts(&server.url(), None);
     assert_eq!(graphs.len(), 100);
     assert!(
         graphs.iter().all(|(_, a, indexed)| a == indexed),
@@ -306,24 +246,18 @@ fn four_concurrent_processes_lose_no_attempt() {
     assert_eq!(graphs.iter().map(|(_, a, _)| a).sum::<usize>(), reported);
 }
 
-#[test]
-fn a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts() {
-    let Some(mut server) = Server::start() else {
+fn a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts(kind: Kind) {
+    let Some(mut server) = Server::start(kind) else {
         return;
     };
     let outputs = Outputs::new();
     let out = outputs.path("curve.csv");
     let args = experiment(&server.url(), "killed", "100000", &out, &["--threads", "2"]);
-    let child = Command::new(env!("CARGO_BIN_EXE_afford"))
-        .args(&args)
-        .current_dir(super::util::root())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child =
+        std::thread::spawn(move || output_within(&mut afford_command(&args), CHILD_TIMEOUT));
     // Wait until the server holds some attempts, then kill it.
     let started = Instant::now();
-    while attempts(&server.url()).len() < 3 {
+    while attempts(&server.url(), None).len() < 3 {
         assert!(
             started.elapsed() < Duration::from_secs(120),
             "no attempts arrived"
@@ -331,7 +265,7 @@ fn a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts() {
         std::thread::sleep(Duration::from_millis(100));
     }
     server.kill();
-    let output = child.wait_with_output().unwrap();
+    let output = child.join().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(
@@ -342,7 +276,7 @@ fn a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts() {
     // Every attempt the server acknowledged is whole: its axioms and the rules' conclusions
     // (in the union: g:Grasp, four restrictions, and Successful or FailedAction).
     let server = server.restart();
-    let graphs = attempts(&server.url());
+    let graphs = attempts(&server.url(), Some("killed"));
     assert!(!graphs.is_empty());
     assert!(
         graphs.iter().all(|(_, a, indexed)| a == indexed && *a > 0),
@@ -385,9 +319,8 @@ fn a_server_that_is_down_is_reported_before_any_work() {
     outputs.assert_empty();
 }
 
-#[test]
-fn a_pushed_knowledge_base_answers_as_the_file_does() {
-    let Some(server) = Server::start() else {
+fn a_pushed_knowledge_base_answers_as_the_file_does(kind: Kind) {
+    let Some(server) = Server::start(kind) else {
         return;
     };
     let outputs = Outputs::new();
@@ -441,8 +374,9 @@ fn a_pushed_knowledge_base_answers_as_the_file_does() {
     let run = afford(&["query", "-e", "ASK {}", "--endpoint", &wrong]);
     assert_eq!(run.status, 1, "{}", run.stderr);
     assert!(run.stderr.contains("HTTP 4"), "{}", run.stderr);
-    // And export reads the server's graphs back.
-    let exported = outputs.path("export.ttl");
+    // And export reads the server's graphs back: the same file as the knowledge base's own
+    // export (its blank nodes went as skolem IRIs and came back as blank nodes).
+    let (exported, local) = (outputs.path("export.ttl"), outputs.path("local.ttl"));
     let run = afford(&[
         "export",
         "-o",
@@ -452,9 +386,142 @@ fn a_pushed_knowledge_base_answers_as_the_file_does() {
         &server.url(),
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
+    let run = afford(&["export", "-o", &local, "--without-inferred", "--data", &kb]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let exported = std::fs::read_to_string(&exported).unwrap();
+    assert!(exported.contains("kb:Attempt00001"), "{exported}");
+    assert_eq!(exported, std::fs::read_to_string(&local).unwrap());
+    // Pushed again under a run: `--run` reads that run's graphs, the same knowledge; a run the
+    // server does not hold is refused, naming those it holds.
+    let run = afford(&["push", &kb, "--run-id", "kb-1", "--endpoint", &server.url()]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(
-        std::fs::read_to_string(&exported)
-            .unwrap()
-            .contains("kb:Attempt00001")
+        run.stdout
+            .contains("https://w3id.org/afford/graph/run/kb-1/learned"),
+        "{}",
+        run.stdout
     );
+    let local = afford(&["vote", "--object", "coke-small", "--data", &kb]);
+    let remote = afford(&[
+        "vote",
+        "--object",
+        "coke-small",
+        "--endpoint",
+        &server.url(),
+        "--run",
+        "kb-1",
+    ]);
+    assert_eq!(remote.status, 0, "{}", remote.stderr);
+    assert_eq!(local.stdout, remote.stdout);
+    let run = afford(&[
+        "vote",
+        "--object",
+        "coke-small",
+        "--endpoint",
+        &server.url(),
+        "--run",
+        "kb-2",
+    ]);
+    assert_eq!(run.status, 2, "{}", run.stderr);
+    assert_eq!(
+        run.stderr.trim(),
+        "afford: run identifier \"kb-2\": the server holds no graphs of this run \
+         (expected one of: kb-1)"
+    );
+}
+
+/// The 144 attempts of `afford dataset --ttl` (every object × 16 grasps, simulated), written
+/// once for the test run.
+fn training_set() -> String {
+    static SET: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    SET.get_or_init(|| {
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("endpoint-training.ttl");
+        let path = path.display().to_string();
+        let run = afford(&["dataset", "--ttl", &path]);
+        assert_eq!(run.status, 0, "{}", run.stderr);
+        path
+    })
+    .clone()
+}
+
+/// The issue's case: the 144 attempts of a dataset (`afford dataset --ttl`) pushed, then read
+/// by `vote`, `explain` and a query: the same answers as from the file, on either server.
+fn the_training_set_pushed_votes_as_the_file_does(kind: Kind) {
+    let Some(server) = Server::start(kind) else {
+        return;
+    };
+    let kb = training_set();
+    let url = server.url();
+    let run = afford(&["push", &kb, "--run-id", "training", "--endpoint", &url]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    for object in ["coke-small", "saltbox-large", "homer-medium"] {
+        for command in [
+            vec!["vote", "--object", object],
+            vec!["explain", "--object", object, "--approach", "ontology"],
+        ] {
+            let mut local = command.clone();
+            local.extend(["--data", kb.as_str()]);
+            let local = afford(&local);
+            assert_eq!(local.status, 0, "{}", local.stderr);
+            let mut remote = command.clone();
+            remote.extend(["--endpoint", &url, "--run", "training"]);
+            let remote = afford(&remote);
+            assert_eq!(remote.status, 0, "{}", remote.stderr);
+            assert_eq!(local.stdout, remote.stdout, "{command:?}");
+        }
+    }
+    // The vote's own query, run by hand on the server, counts the 144 attempts.
+    let count = "PREFIX g: <https://w3id.org/afford/grasping#> \
+                 SELECT (COUNT(?action) AS ?n) WHERE { ?action g:actionOutcome ?outcome }";
+    let run = afford(&[
+        "query",
+        "-e",
+        count,
+        "--endpoint",
+        &server.url(),
+        "--run",
+        "training",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert_eq!(run.stdout.trim(), "n\n144");
+}
+
+/// A Virtuoso that cuts its answers short (ResultSetMaxRows, here 200): what afford cannot read
+/// whole is an error naming the limit, never a smaller answer.
+#[test]
+fn a_read_the_server_cuts_short_is_an_error() {
+    let Some(server) = Server::start_with(Kind::Virtuoso, Limits { max_rows: 200 }) else {
+        return;
+    };
+    let outputs = Outputs::new();
+    let kb = training_set();
+    let run = afford(&["push", &kb, "--endpoint", &server.url()]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    // The Graph Store's answer, cut without a word, against the server's own count.
+    let exported = outputs.path("export.ttl");
+    let run = afford(&["export", "-o", &exported, "--endpoint", &server.url()]);
+    assert_eq!(run.status, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("ResultSetMaxRows"), "{}", run.stderr);
+    assert!(!std::path::Path::new(&exported).exists());
+    let run = afford(&[
+        "vote",
+        "--object",
+        "coke-small",
+        "--endpoint",
+        &server.url(),
+    ]);
+    assert_eq!(run.status, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("ResultSetMaxRows"), "{}", run.stderr);
+    // A query's answer, cut with X-SPARQL-MaxRows said.
+    let run = afford(&[
+        "query",
+        "-e",
+        "SELECT * WHERE { ?s ?p ?o }",
+        "--endpoint",
+        &server.url(),
+    ]);
+    assert_eq!(run.status, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("X-SPARQL-MaxRows"), "{}", run.stderr);
 }

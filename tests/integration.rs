@@ -40,7 +40,10 @@ mod verify;
 mod disagree;
 // Evidence as triples in saved knowledge, and its example query.
 mod evidence;
-// `--endpoint` against `oxigraph serve`: curves, fleets, concurrent runs, a killed server, push.
+// `--endpoint` against `oxigraph serve` and Virtuoso: curves, fleets, concurrent runs, a killed
+// server, push, `--run`, reads the server cuts short.
 mod endpoint;
+// The SPARQL servers the endpoint tests start: Oxigraph and Virtuoso.
+mod servers;
 // The reference curves of every approach, byte for byte.
 mod reference;

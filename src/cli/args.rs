@@ -63,7 +63,7 @@ pub enum Command {
         #[arg(long, conflicts_with_all = ["file", "expression"])]
         list: bool,
         #[command(flatten)]
-        server: EndpointArgs,
+        server: ReadArgs,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -182,8 +182,12 @@ pub enum Command {
         files: Vec<PathBuf>,
         /// The learned graph to add to (default: afford's learned graph); its inferred graph is
         /// the name with /learned made /inferred.
-        #[arg(long, value_name = "IRI")]
+        #[arg(long, value_name = "IRI", conflicts_with = "run_id")]
         graph: Option<String>,
+        /// Push into this run's graphs (…/graph/run/ID/learned and …/inferred), which reading
+        /// commands then read with --run ID; letters, digits, '-' and '_'.
+        #[arg(long, value_name = "ID")]
+        run_id: Option<String>,
         #[command(flatten)]
         server: EndpointArgs,
         #[command(flatten)]
@@ -209,7 +213,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
         format: ReportFormat,
         #[command(flatten)]
-        server: EndpointArgs,
+        server: ReadArgs,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -236,7 +240,7 @@ pub enum Command {
         #[arg(long, value_name = "FILE.csv")]
         outcomes: Option<PathBuf>,
         #[command(flatten)]
-        server: EndpointArgs,
+        server: ReadArgs,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -308,7 +312,7 @@ pub enum Command {
         #[arg(long, conflicts_with = "without_inferred")]
         only_inferred: bool,
         #[command(flatten)]
-        server: EndpointArgs,
+        server: ReadArgs,
         #[command(flatten)]
         inputs: Inputs,
     },
@@ -393,6 +397,16 @@ pub struct EndpointArgs {
     /// Its Graph Store Protocol URL (default: /query made /store, else the query URL).
     #[arg(long, value_name = "URL", requires = "endpoint")]
     pub store_endpoint: Option<String>,
+}
+
+/// A server a reading command reads, and which of its runs.
+#[derive(Debug, Clone, Args)]
+pub struct ReadArgs {
+    #[command(flatten)]
+    pub server: EndpointArgs,
+    /// With --endpoint: read this run's graphs only (its --run-id), not every run's.
+    #[arg(long, value_name = "ID", requires = "endpoint")]
+    pub run: Option<String>,
 }
 
 /// The protocol's figures: trials, seed and attempt cap.

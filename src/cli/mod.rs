@@ -71,9 +71,16 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Push {
             files,
             graph,
+            run_id,
             server,
             inputs,
-        } => server::push(&files, graph.as_deref(), &server, &inputs),
+        } => server::push(
+            &files,
+            graph.as_deref(),
+            run_id.as_deref(),
+            &server,
+            &inputs,
+        ),
         Command::Simulate {
             object,
             region,
@@ -361,7 +368,7 @@ struct QueryArgs<'a> {
     data: &'a [std::path::PathBuf],
     format: Format,
     list: bool,
-    server: &'a args::EndpointArgs,
+    server: &'a args::ReadArgs,
 }
 
 fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
@@ -408,9 +415,9 @@ fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
             error.into()
         }
     })?;
-    let answer = match server::endpoint(server)? {
+    let answer = match server::endpoint(&server.server)? {
         Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
-        Some(endpoint) => server::query(&endpoint, &query, inputs)?,
+        Some(endpoint) => server::query(&endpoint, &query, server.run.as_deref(), inputs)?,
         None => Session::open(&options(inputs, data))?
             .store
             .run(&query, &[])?,
@@ -514,7 +521,7 @@ fn run_export(
     out: &Path,
     data: &[std::path::PathBuf],
     graphs: &[Graph],
-    server: &args::EndpointArgs,
+    server: &args::ReadArgs,
     inputs: &Inputs,
 ) -> Result<(), CliError> {
     let extension = if outputs::is_stdout(out) {
@@ -533,9 +540,9 @@ fn run_export(
             });
         }
     };
-    let store = match server::endpoint(server)? {
+    let store = match server::endpoint(&server.server)? {
         Some(_) if !data.is_empty() => return Err(data_with_endpoint()),
-        Some(endpoint) => server::store_of(&endpoint, graphs, inputs)?,
+        Some(endpoint) => server::store_of(&endpoint, graphs, server.run.as_deref(), inputs)?,
         None => Session::open(&options(inputs, data))?.store,
     };
     let bytes = match format {

@@ -1,6 +1,6 @@
 //! `--endpoint`: the commands that read or learn into a SPARQL 1.1 server, and `afford push`.
 
-use super::args::{EndpointArgs, Inputs};
+use super::args::{EndpointArgs, Inputs, ReadArgs};
 use super::error::CliError;
 use super::{options, print};
 use afford::approach::RunnerFactory;
@@ -101,33 +101,29 @@ fn run_for(
     remote.for_run(&run, &session.queries)
 }
 
-/// `afford query --endpoint`: the query over the union of afford's graphs on the server.
+/// `afford query --endpoint`: the query over the ontology and afford's graphs on the server
+/// (one run's with `--run`).
 pub(super) fn query(
     endpoint: &Endpoint,
     query: &Query,
+    run: Option<&str>,
     inputs: &Inputs,
 ) -> Result<Answer, CliError> {
-    let queries = query_source(inputs);
-    let graphs = served::graphs(endpoint, &queries)?;
-    Ok(endpoint
-        .query(query, &[], &graphs)
-        .map_err(afford::Error::from)?)
+    Ok(served::query(endpoint, &query_source(inputs), query, run)?)
 }
 
-/// `afford export --endpoint`: the server's graphs of the given kinds in a local store, each in
-/// its kind's graph, to be written as a local export is.
+/// `afford export --endpoint`: the server's graphs of the given kinds (one run's with `--run`)
+/// in a local store, each in its kind's graph, to be written as a local export is.
 pub(super) fn store_of(
     endpoint: &Endpoint,
     kinds: &[Graph],
+    run: Option<&str>,
     inputs: &Inputs,
 ) -> Result<KnowledgeStore, CliError> {
-    let queries = query_source(inputs);
-    let all = served::graphs(endpoint, &queries)?;
     let store = KnowledgeStore::new();
-    for kind in kinds {
-        let triples = served::read_graphs(endpoint, &served::graphs_of(&all, &[*kind]))?;
+    for (kind, triples) in served::read(endpoint, &query_source(inputs), run, kinds)? {
         store
-            .insert_triples(&triples, *kind)
+            .insert_triples(&triples, kind)
             .map_err(afford::Error::from)?;
     }
     Ok(store)
@@ -137,6 +133,7 @@ pub(super) fn store_of(
 pub(super) fn push(
     files: &[PathBuf],
     graph: Option<&str>,
+    run: Option<&str>,
     server: &EndpointArgs,
     inputs: &Inputs,
 ) -> Result<(), CliError> {
@@ -152,7 +149,11 @@ pub(super) fn push(
         })
         .transpose()?;
     let session = Session::open(&options(inputs, files))?;
-    let pushed = served::push(&session, &endpoint, graph.as_ref())?;
+    let target = served::PushTarget {
+        graph,
+        run: run.map(str::to_owned),
+    };
+    let pushed = served::push(&session, &endpoint, &target)?;
     let mut out = String::new();
     for (graph, triples) in &pushed.graphs {
         out += &format!("{triples:>7} triples  {graph}\n");
@@ -210,28 +211,28 @@ pub(super) fn fleet(
     Ok((result, lines, (lone.policy, lone.curve)))
 }
 
-/// The knowledge a command reads: files, and (with `--endpoint`) every learned and inferred graph
-/// of afford's on a server, in the session's learned and inferred graphs.
+/// The knowledge a command reads: files, and (with `--endpoint`) the learned and inferred graphs
+/// of afford's on a server (one run's with `--run`), in the session's learned and inferred graphs.
 pub(crate) struct Knowledge<'a> {
     /// Knowledge-base files.
     pub data: &'a [PathBuf],
-    /// The server, if any.
-    pub server: &'a EndpointArgs,
+    /// The server, if any, and the run read there.
+    pub server: &'a ReadArgs,
 }
 
 impl Knowledge<'_> {
     /// Open the session over the files, then add the server's knowledge.
     pub(crate) fn open(&self, inputs: &Inputs) -> Result<Session, afford::Error> {
         let session = Session::open(&options(inputs, self.data))?;
-        let endpoint = match endpoint(self.server) {
+        let endpoint = match endpoint(&self.server.server) {
             Ok(Some(endpoint)) => endpoint,
             Ok(None) => return Ok(session),
             Err(CliError::Library(error)) => return Err(error),
             Err(other) => unreachable!("endpoint() fails only with the library's error: {other}"),
         };
-        let all = served::graphs(&endpoint, &session.queries)?;
-        for kind in [Graph::Learned, Graph::Inferred] {
-            let triples = served::read_graphs(&endpoint, &served::graphs_of(&all, &[kind]))?;
+        let kinds = [Graph::Learned, Graph::Inferred];
+        let run = self.server.run.as_deref();
+        for (kind, triples) in served::read(&endpoint, &session.queries, run, &kinds)? {
             session.store.insert_triples(&triples, kind)?;
         }
         Ok(session)

@@ -16,10 +16,10 @@ use crate::approach::RunnerFactory;
 use crate::error::Error;
 use crate::policy::Perceived;
 use crate::store::queries::QuerySource;
-use crate::store::remote::Endpoint;
 use crate::store::remote::publish::{Remote, RunGraphs, check_run_id};
+use crate::store::remote::{Endpoint, index};
 use crate::store::{Answer, Graph, KnowledgeStore, StoreError};
-use oxigraph::model::{Literal, Term};
+use oxigraph::model::Term;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Barrier};
 
@@ -72,14 +72,22 @@ impl RemoteRun {
         let graphs = RunGraphs {
             run: run.to_owned(),
         };
-        let prefix: Term = Literal::new_simple_literal(graphs.prefix_of_graphs()).into();
         let exists = queries.query("remote/run_exists.rq")?;
-        if let Answer::Boolean(true) = self.endpoint.query(&exists, &[("prefix", prefix)], &[])? {
+        let bound: Term = index::run_iri(run).into();
+        if let Answer::Boolean(true) = self.endpoint.query(&exists, &[("run", bound)], &[])? {
             return Err(StoreError::RunExists {
                 run: run.to_owned(),
             }
             .into());
         }
+        // The run in the index (so the probe below has an entry to miss), then the probe: the
+        // fleet's queries read the trial's graphs through the dataset they name.
+        self.endpoint
+            .post_graph(&index::index_graph(), &[index::run_entry(run)])?;
+        self.endpoint.check_dataset(
+            &queries.query("remote/dataset_probe.rq")?,
+            &graphs.dataset(0),
+        )?;
         Ok(RemoteRun {
             endpoint: Arc::clone(&self.endpoint),
             graphs,

@@ -132,6 +132,16 @@ pub enum StoreError {
         /// The identifier given.
         run: String,
     },
+    /// A run identifier a reading command names that the server holds no graphs of.
+    #[error(
+        "run identifier {run:?}: the server holds no graphs of this run (expected one of: {known})"
+    )]
+    NoSuchRun {
+        /// The identifier given.
+        run: String,
+        /// The runs the server's index lists.
+        known: String,
+    },
     /// Serialising the store failed.
     #[error("{source_name}: cannot write: {error}")]
     Io {

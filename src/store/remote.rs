@@ -8,12 +8,16 @@
 //! never sent twice. The server's error body is kept in the error, on one line.
 
 pub mod bind;
+pub mod dialect;
+pub mod index;
 pub mod publish;
+pub mod skolem;
 
 use super::{Answer, Query, Solutions, StoreError};
 use oxhttp::model::{Body, Method, Request, StatusCode, header};
 use oxigraph::io::{RdfFormat, RdfParser};
 use oxigraph::model::{NamedNode, Term, Triple};
+use oxigraph::sparql::QuerySolution;
 use oxigraph::sparql::results::{
     QueryResultsFormat, QueryResultsParser, SliceQueryResultsParserOutput,
 };
@@ -30,7 +34,9 @@ pub const BACKOFF: Duration = Duration::from_millis(200);
 const BODY_SHOWN: usize = 400;
 
 /// A server's three services. With one URL given, a URL ending in `/query` (Oxigraph's layout)
-/// gives `/update` and `/store` beside it; any other URL serves all three (Fuseki's dataset URL).
+/// gives `/update` and `/store` beside it; one ending in `/sparql` (Virtuoso's) takes updates
+/// there and has its Graph Store at `/sparql-graph-crud`; any other URL serves all three
+/// (Fuseki's dataset URL).
 pub struct Endpoint {
     /// The SPARQL 1.1 Protocol query service.
     pub query: String,
@@ -56,14 +62,16 @@ impl Endpoint {
         for url in [Some(query), update, store].into_iter().flatten() {
             check_url(url)?;
         }
-        let beside = |service: &str| match query.strip_suffix("/query") {
-            Some(base) => format!("{base}/{service}"),
-            None => query.to_owned(),
-        };
+        let (update_beside, store_beside) =
+            match (query.strip_suffix("/query"), query.strip_suffix("/sparql")) {
+                (Some(base), _) => (format!("{base}/update"), format!("{base}/store")),
+                (None, Some(_)) => (query.to_owned(), format!("{query}-graph-crud")),
+                (None, None) => (query.to_owned(), query.to_owned()),
+            };
         Ok(Endpoint {
             query: query.to_owned(),
-            update: update.map_or_else(|| beside("update"), str::to_owned),
-            store: store.map_or_else(|| beside("store"), str::to_owned),
+            update: update.map_or(update_beside, str::to_owned),
+            store: store.map_or(store_beside, str::to_owned),
             client: oxhttp::Client::new()
                 .with_global_timeout(TIMEOUT)
                 .with_user_agent(concat!("afford/", env!("CARGO_PKG_VERSION")))
@@ -116,31 +124,89 @@ impl Endpoint {
                 .header(header::ACCEPT, accept)
                 .body(Body::from(form.clone()))
         };
-        let (content_type, body) = self.send(&self.query, request, Retry::Safe)?;
+        let reply = self.send(&self.query, request, Retry::Safe)?;
         let unexpected = |message: String| StoreError::Remote {
             url: self.query.clone(),
             message: format!("{}: {message}", query.source_name),
         };
-        if content_type.starts_with("application/n-triples") || accept == "application/n-triples" {
-            let triples = RdfParser::from_format(RdfFormat::NTriples)
-                .for_slice(&body)
-                .map(|quad| quad.map(Triple::from))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| unexpected(format!("unreadable N-Triples answer: {e}")))?;
-            return Ok(Answer::Graph(triples));
-        }
-        match QueryResultsParser::from_format(QueryResultsFormat::Json)
-            .for_slice(&body)
-            .map_err(|e| unexpected(format!("unreadable SPARQL JSON results: {e}")))?
+        let answer = if reply.content_type.starts_with("application/n-triples")
+            || accept == "application/n-triples"
         {
-            SliceQueryResultsParserOutput::Boolean(value) => Ok(Answer::Boolean(value)),
-            SliceQueryResultsParserOutput::Solutions(solutions) => {
-                let variables = solutions.variables().to_vec();
-                let rows = solutions
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| unexpected(format!("unreadable SPARQL JSON results: {e}")))?;
-                Ok(Answer::Solutions(Solutions { variables, rows }))
+            Answer::Graph(
+                parse_n_triples(&reply.body)
+                    .map_err(|e| unexpected(format!("unreadable N-Triples answer: {e}")))?,
+            )
+        } else {
+            match QueryResultsParser::from_format(QueryResultsFormat::Json)
+                .for_slice(&reply.body)
+                .map_err(|e| unexpected(format!("unreadable SPARQL JSON results: {e}")))?
+            {
+                SliceQueryResultsParserOutput::Boolean(value) => Answer::Boolean(value),
+                SliceQueryResultsParserOutput::Solutions(solutions) => {
+                    let variables = solutions.variables().to_vec();
+                    let booleans = dialect::boolean_variables(&query.text);
+                    let mut rows = Vec::new();
+                    for row in solutions {
+                        let row = row.map_err(|e| {
+                            unexpected(format!("unreadable SPARQL JSON results: {e}"))
+                        })?;
+                        let mut values = Vec::with_capacity(variables.len());
+                        for (variable, value) in variables.iter().zip(row.values()) {
+                            let value = value.clone().map(skolem::unskolemised_term);
+                            values.push(match value {
+                                Some(term) if booleans.contains(variable.as_str()) => {
+                                    Some(dialect::boolean(&term).ok_or_else(|| {
+                                        unexpected(format!(
+                                            "?{}: expected a boolean, the server answered {term}",
+                                            variable.as_str()
+                                        ))
+                                    })?)
+                                }
+                                other => other,
+                            });
+                        }
+                        rows.push(QuerySolution::from((variables.clone(), values)));
+                    }
+                    Answer::Solutions(Solutions { variables, rows })
+                }
             }
+        };
+        // A server that cuts answers at a row limit (Virtuoso's ResultSetMaxRows, which it
+        // reports in X-SPARQL-MaxRows) would give a wrong answer without an error.
+        let rows = match &answer {
+            Answer::Solutions(solutions) => solutions.rows.len(),
+            Answer::Graph(triples) => triples.len(),
+            Answer::Boolean(_) => 0,
+        };
+        if let Some(limit) = reply.max_rows.filter(|limit| rows >= *limit) {
+            return Err(unexpected(format!(
+                "the server cut the answer at its limit of {limit} rows (X-SPARQL-MaxRows): \
+                 raise the limit (Virtuoso: ResultSetMaxRows in virtuoso.ini) or ask for less"
+            )));
+        }
+        Ok(answer)
+    }
+
+    /// Check that the server answers a query over exactly the graphs given: the `probe`
+    /// (queries/remote/dataset_probe.rq) must be true over `dataset`, which includes the
+    /// ontology's graph and not the index's. A server that ignored the dataset's parameters
+    /// (reading its own default graph, or the union of every graph) would answer every query
+    /// over other graphs than asked, without an error.
+    pub fn check_dataset(&self, probe: &Query, dataset: &[NamedNode]) -> Result<(), StoreError> {
+        match self.query(probe, &[], dataset)? {
+            Answer::Boolean(true) => Ok(()),
+            Answer::Boolean(false) => Err(StoreError::Remote {
+                url: self.query.clone(),
+                message: format!(
+                    "{}: the server does not read the graphs a query names (default-graph-uri, \
+                     named-graph-uri): its answers would be over other graphs",
+                    probe.source_name
+                ),
+            }),
+            _ => Err(StoreError::UnexpectedResult {
+                source_name: probe.source_name.clone(),
+                message: "expected an ASK query".to_owned(),
+            }),
         }
     }
 
@@ -153,7 +219,7 @@ impl Endpoint {
                 .header(header::CONTENT_TYPE, "application/sparql-update")
                 .body(Body::from(text.to_owned()))
         };
-        self.send(&self.update, request, Retry::Refused).map(|_| ())
+        self.send(&self.update, request, Retry::Refused).map(drop)
     }
 
     /// Replace a named graph with these triples (Graph Store Protocol PUT).
@@ -176,15 +242,11 @@ impl Endpoint {
                 .header(header::ACCEPT, "application/n-triples")
                 .body(Body::empty())
         };
-        let (_, body) = self.send(&url, request, Retry::Safe)?;
-        RdfParser::from_format(RdfFormat::NTriples)
-            .for_slice(&body)
-            .map(|quad| quad.map(Triple::from))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| StoreError::Remote {
-                url: url.clone(),
-                message: format!("unreadable N-Triples answer: {e}"),
-            })
+        let reply = self.send(&url, request, Retry::Safe)?;
+        parse_n_triples(&reply.body).map_err(|e| StoreError::Remote {
+            url: url.clone(),
+            message: format!("unreadable N-Triples answer: {e}"),
+        })
     }
 
     fn load_graph(
@@ -196,8 +258,9 @@ impl Endpoint {
         let url = self.graph_url(graph);
         let mut body = String::new();
         for triple in triples {
-            // N-Triples: oxigraph's Display of a triple is its N-Triples form.
-            body.push_str(&triple.to_string());
+            // N-Triples: oxigraph's Display of a triple is its N-Triples form. Blank nodes go as
+            // skolem IRIs, so that graphs sent in several requests keep their links.
+            body.push_str(&skolem::skolemised(triple).to_string());
             body.push_str(" .\n");
         }
         let request = || {
@@ -207,7 +270,7 @@ impl Endpoint {
                 .header(header::CONTENT_TYPE, "application/n-triples")
                 .body(Body::from(body.clone()))
         };
-        self.send(&url, request, Retry::Refused).map(|_| ())
+        self.send(&url, request, Retry::Refused).map(drop)
     }
 
     fn graph_url(&self, graph: &NamedNode) -> String {
@@ -217,8 +280,8 @@ impl Endpoint {
         format!("{}{separator}{}", self.store, query.finish())
     }
 
-    /// Send a request, tried again as `retry` allows; the answer's content type and body.
-    fn send<F>(&self, url: &str, request: F, retry: Retry) -> Result<(String, Vec<u8>), StoreError>
+    /// Send a request, tried again as `retry` allows; the server's reply.
+    fn send<F>(&self, url: &str, request: F, retry: Retry) -> Result<Reply, StoreError>
     where
         F: Fn() -> Result<Request<Body>, oxhttp::model::Error>,
     {
@@ -234,15 +297,24 @@ impl Endpoint {
             let error = match self.client.request(built) {
                 Ok(response) => {
                     let status = response.status();
-                    let content_type = response
-                        .headers()
-                        .get(header::CONTENT_TYPE)
-                        .and_then(|v| v.to_str().ok())
-                        .unwrap_or_default()
-                        .to_owned();
+                    let text_of = |name: &str| {
+                        response
+                            .headers()
+                            .get(name)
+                            .and_then(|v| v.to_str().ok())
+                            .map(str::to_owned)
+                    };
+                    let content_type = text_of(header::CONTENT_TYPE.as_str()).unwrap_or_default();
+                    let max_rows = text_of("x-sparql-maxrows").and_then(|v| v.trim().parse().ok());
                     let body = response.into_body().to_vec();
                     match body {
-                        Ok(body) if status.is_success() => return Ok((content_type, body)),
+                        Ok(body) if status.is_success() => {
+                            return Ok(Reply {
+                                content_type,
+                                max_rows,
+                                body,
+                            });
+                        }
                         Ok(body) => {
                             let message = status_message(status, &body);
                             // A server busy or restarting may answer 503 before it applied anything.
@@ -281,6 +353,22 @@ impl Endpoint {
             wait *= 2;
         }
     }
+}
+
+/// What a server answered.
+struct Reply {
+    content_type: String,
+    /// The row limit the server says it applied (`X-SPARQL-MaxRows`), if it says so.
+    max_rows: Option<usize>,
+    body: Vec<u8>,
+}
+
+/// Triples in N-Triples, their skolem IRIs blank nodes again.
+fn parse_n_triples(body: &[u8]) -> Result<Vec<Triple>, oxigraph::io::RdfSyntaxError> {
+    RdfParser::from_format(RdfFormat::NTriples)
+        .for_slice(body)
+        .map(|quad| quad.map(|q| skolem::unskolemised(Triple::from(q))))
+        .collect()
 }
 
 /// `HTTP 400 Bad Request: <the body's start, on one line>`.
@@ -326,6 +414,9 @@ mod tests {
         let endpoint = Endpoint::new("http://127.0.0.1:7878/query", None, None).unwrap();
         assert_eq!(endpoint.update, "http://127.0.0.1:7878/update");
         assert_eq!(endpoint.store, "http://127.0.0.1:7878/store");
+        let virtuoso = Endpoint::new("http://127.0.0.1:8890/sparql", None, None).unwrap();
+        assert_eq!(virtuoso.update, "http://127.0.0.1:8890/sparql");
+        assert_eq!(virtuoso.store, "http://127.0.0.1:8890/sparql-graph-crud");
         let fuseki = Endpoint::new("http://lab:3030/kb", None, None).unwrap();
         assert_eq!(fuseki.update, "http://lab:3030/kb");
         assert_eq!(
