@@ -333,11 +333,16 @@ fn a_pushed_knowledge_base_answers_as_the_file_does(kind: Kind) {
         "{}",
         run.stdout
     );
-    for query in [
+    // Virtuoso divides an integer by an integer as SQL does (4 / 6 = 0, where SPARQL says
+    // 0.666…): the example of rates is compared on Oxigraph only (README, "known differences").
+    let mut queries = vec![
         "queries/examples/successful_grasps_by_object_type.rq",
-        "queries/examples/success_rate_by_force.rq",
         "queries/examples/failures_by_kind.rq",
-    ] {
+    ];
+    if kind == Kind::Oxigraph {
+        queries.push("queries/examples/success_rate_by_force.rq");
+    }
+    for query in queries {
         let local = afford(&["query", query, "--data", &kb, "--format", "csv"]);
         let remote = afford(&[
             "query",
@@ -401,27 +406,23 @@ fn a_pushed_knowledge_base_answers_as_the_file_does(kind: Kind) {
         "{}",
         run.stdout
     );
+    let url = server.url();
+    let vote_of_run = |run: &str| {
+        afford(&[
+            "vote",
+            "--object",
+            "coke-small",
+            "--endpoint",
+            &url,
+            "--run",
+            run,
+        ])
+    };
     let local = afford(&["vote", "--object", "coke-small", "--data", &kb]);
-    let remote = afford(&[
-        "vote",
-        "--object",
-        "coke-small",
-        "--endpoint",
-        &server.url(),
-        "--run",
-        "kb-1",
-    ]);
+    let remote = vote_of_run("kb-1");
     assert_eq!(remote.status, 0, "{}", remote.stderr);
     assert_eq!(local.stdout, remote.stdout);
-    let run = afford(&[
-        "vote",
-        "--object",
-        "coke-small",
-        "--endpoint",
-        &server.url(),
-        "--run",
-        "kb-2",
-    ]);
+    let run = vote_of_run("kb-2");
     assert_eq!(run.status, 2, "{}", run.stderr);
     assert_eq!(
         run.stderr.trim(),
@@ -485,7 +486,7 @@ fn the_training_set_pushed_votes_as_the_file_does(kind: Kind) {
         "csv",
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
-    assert_eq!(run.stdout.trim(), "n\n144");
+    assert_eq!(run.stdout.lines().collect::<Vec<_>>(), ["n", "144"]);
 }
 
 /// A Virtuoso that cuts its answers short (ResultSetMaxRows, here 200): what afford cannot read
@@ -499,29 +500,32 @@ fn a_read_the_server_cuts_short_is_an_error() {
     let kb = training_set();
     let run = afford(&["push", &kb, "--endpoint", &server.url()]);
     assert_eq!(run.status, 0, "{}", run.stderr);
+    let url = server.url();
+    let refused = |args: &[&str], said: &str| {
+        let run = afford(args);
+        assert_eq!(run.status, 1, "{args:?}: {}", run.stderr);
+        assert!(run.stderr.contains(said), "{args:?}: {}", run.stderr);
+    };
     // The Graph Store's answer, cut without a word, against the server's own count.
     let exported = outputs.path("export.ttl");
-    let run = afford(&["export", "-o", &exported, "--endpoint", &server.url()]);
-    assert_eq!(run.status, 1, "{}", run.stderr);
-    assert!(run.stderr.contains("ResultSetMaxRows"), "{}", run.stderr);
+    refused(
+        &["export", "-o", &exported, "--endpoint", &url],
+        "ResultSetMaxRows",
+    );
     assert!(!std::path::Path::new(&exported).exists());
-    let run = afford(&[
-        "vote",
-        "--object",
-        "coke-small",
-        "--endpoint",
-        &server.url(),
-    ]);
-    assert_eq!(run.status, 1, "{}", run.stderr);
-    assert!(run.stderr.contains("ResultSetMaxRows"), "{}", run.stderr);
+    refused(
+        &["vote", "--object", "coke-small", "--endpoint", &url],
+        "ResultSetMaxRows",
+    );
     // A query's answer, cut with X-SPARQL-MaxRows said.
-    let run = afford(&[
-        "query",
-        "-e",
-        "SELECT * WHERE { ?s ?p ?o }",
-        "--endpoint",
-        &server.url(),
-    ]);
-    assert_eq!(run.status, 1, "{}", run.stderr);
-    assert!(run.stderr.contains("X-SPARQL-MaxRows"), "{}", run.stderr);
+    refused(
+        &[
+            "query",
+            "-e",
+            "SELECT * WHERE { ?s ?p ?o }",
+            "--endpoint",
+            &url,
+        ],
+        "X-SPARQL-MaxRows",
+    );
 }

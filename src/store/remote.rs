@@ -99,17 +99,11 @@ impl Endpoint {
         bindings: &[(&str, Term)],
         dataset: &[NamedNode],
     ) -> Result<Answer, StoreError> {
-        let text = bind::bound_text(query, bindings)?;
-        let mut form = form_urlencoded::Serializer::new(String::new());
-        form.append_pair("query", &text);
         // The graphs are both the default graph (merged) and the named ones, as the in-memory
         // store's queries read the union and may still name a graph.
-        for graph in dataset {
-            form.append_pair("default-graph-uri", graph.as_str());
-        }
-        for graph in dataset {
-            form.append_pair("named-graph-uri", graph.as_str());
-        }
+        let text = bind::bound_text(query, bindings, dataset)?;
+        let mut form = form_urlencoded::Serializer::new(String::new());
+        form.append_pair("query", &text);
         let form = form.finish();
         let accept = if bind::is_graph_query(query) {
             "application/n-triples"
@@ -189,17 +183,17 @@ impl Endpoint {
 
     /// Check that the server answers a query over exactly the graphs given: the `probe`
     /// (queries/remote/dataset_probe.rq) must be true over `dataset`, which includes the
-    /// ontology's graph and not the index's. A server that ignored the dataset's parameters
-    /// (reading its own default graph, or the union of every graph) would answer every query
-    /// over other graphs than asked, without an error.
+    /// ontology's graph and not the index's. A server that ignored the dataset (reading its own
+    /// default graph, or the union of every graph) would answer every query over other graphs
+    /// than asked, without an error.
     pub fn check_dataset(&self, probe: &Query, dataset: &[NamedNode]) -> Result<(), StoreError> {
         match self.query(probe, &[], dataset)? {
             Answer::Boolean(true) => Ok(()),
             Answer::Boolean(false) => Err(StoreError::Remote {
                 url: self.query.clone(),
                 message: format!(
-                    "{}: the server does not read the graphs a query names (default-graph-uri, \
-                     named-graph-uri): its answers would be over other graphs",
+                    "{}: the server does not read the graphs a query names (FROM, FROM NAMED): \
+                     its answers would be over other graphs",
                     probe.source_name
                 ),
             }),

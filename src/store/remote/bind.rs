@@ -1,25 +1,59 @@
-//! Bindings sent to a server: a query's variables given values by a one-row VALUES block put in
-//! its algebra, then written back as SPARQL by spargebra, so a value is never pasted into text.
+//! What is sent to a server: a query's variables given values by a one-row VALUES block put in
+//! its algebra, and the graphs it reads as its own FROM and FROM NAMED clauses, then written
+//! back as SPARQL by spargebra, so a value is never pasted into text.
 //!
 //! The block is joined at the start of the WHERE group (before its BINDs and FILTERs see the
 //! variable), not appended after the query: a trailing VALUES joins the projected rows only, so
 //! `BIND (?typeShape = ?shape AS ?sameShape)` would have run with `?shape` unbound. That is what
 //! oxigraph's `substitute_variable` gives the in-memory store.
+//!
+//! The graphs go in the query rather than as the Protocol's `default-graph-uri` and
+//! `named-graph-uri`, which mean the same: Virtuoso echoes each of those in a response header,
+//! and over a few dozen graphs the headers outgrow what an HTTP client reads (8 KiB for oxhttp).
 
 use crate::store::{Query, StoreError};
-use oxigraph::model::{Term, Variable};
-use spargebra::algebra::GraphPattern;
+use oxigraph::model::{NamedNode, Term, Variable};
+use spargebra::algebra::{GraphPattern, QueryDataset};
 use spargebra::term::GroundTerm;
 
-/// The text to send: the query as written when nothing is bound, else its algebra with the
-/// bindings joined in, as SPARQL.
-pub fn bound_text(query: &Query, bindings: &[(&str, Term)]) -> Result<String, StoreError> {
-    if bindings.is_empty() {
+/// The text to send: the query as written when nothing is bound and no graph named, else its
+/// algebra with the bindings joined in and `dataset` as both its default graph (merged) and
+/// its named graphs (replacing any FROM of its own, as the Protocol's parameters would), as
+/// SPARQL.
+pub fn bound_text(
+    query: &Query,
+    bindings: &[(&str, Term)],
+    dataset: &[NamedNode],
+) -> Result<String, StoreError> {
+    if bindings.is_empty() && dataset.is_empty() {
         return Ok(query.text.clone());
     }
     let mut parsed = spargebra::SparqlParser::new()
         .parse_query(&query.text)
         .map_err(|e| StoreError::syntax(&query.source_name, &e))?;
+    let (pattern, graphs) = match &mut parsed {
+        spargebra::Query::Select {
+            pattern, dataset, ..
+        }
+        | spargebra::Query::Construct {
+            pattern, dataset, ..
+        }
+        | spargebra::Query::Describe {
+            pattern, dataset, ..
+        }
+        | spargebra::Query::Ask {
+            pattern, dataset, ..
+        } => (pattern, dataset),
+    };
+    if !dataset.is_empty() {
+        *graphs = Some(QueryDataset {
+            default: dataset.to_vec(),
+            named: Some(dataset.to_vec()),
+        });
+    }
+    if bindings.is_empty() {
+        return Ok(parsed.to_string());
+    }
     let mut variables = Vec::new();
     let mut row = Vec::new();
     for (name, term) in bindings {
@@ -33,12 +67,6 @@ pub fn bound_text(query: &Query, bindings: &[(&str, Term)]) -> Result<String, St
     let values = GraphPattern::Values {
         variables,
         bindings: vec![row],
-    };
-    let pattern = match &mut parsed {
-        spargebra::Query::Select { pattern, .. }
-        | spargebra::Query::Construct { pattern, .. }
-        | spargebra::Query::Describe { pattern, .. }
-        | spargebra::Query::Ask { pattern, .. } => pattern,
     };
     let taken = std::mem::replace(pattern, GraphPattern::Bgp { patterns: vec![] });
     *pattern = inject(taken, values, true);
@@ -160,7 +188,7 @@ mod tests {
         let store = store();
         let query = Query::parse("t", text).unwrap();
         let expected = store.run(&query, bindings).unwrap();
-        let bound = Query::parse("t", &bound_text(&query, bindings).unwrap()).unwrap();
+        let bound = Query::parse("t", &bound_text(&query, bindings, &[]).unwrap()).unwrap();
         let got = store.run(&bound, &[]).unwrap();
         match (expected, got) {
             (Answer::Solutions(a), Answer::Solutions(b)) => {
@@ -200,7 +228,7 @@ mod tests {
     fn a_bound_literal_cannot_break_out_of_its_quotes() {
         let query = Query::parse("t", "SELECT ?x WHERE { ?s ?p ?x }").unwrap();
         let sly: Term = Literal::new_simple_literal("\" } ; DROP ALL ; #").into();
-        let text = bound_text(&query, &[("x", sly)]).unwrap();
+        let text = bound_text(&query, &[("x", sly)], &[]).unwrap();
         // Still one query that parses, with the value as one literal.
         let reparsed = spargebra::SparqlParser::new().parse_query(&text).unwrap();
         assert!(
