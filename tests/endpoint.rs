@@ -458,3 +458,78 @@ fn a_pushed_knowledge_base_answers_as_the_file_does() {
             .contains("kb:Attempt00001")
     );
 }
+
+#[test]
+fn a_lifetime_on_the_server_is_the_in_memory_one_and_a_fleet_shares_it() {
+    let Some(server) = Server::start() else {
+        return;
+    };
+    let outputs = Outputs::new();
+    let (memory, remote, fleet) = (
+        outputs.path("memory.csv"),
+        outputs.path("remote.csv"),
+        outputs.path("fleet.csv"),
+    );
+    let lifelong = ["--protocol", "lifelong", "--window", "9"];
+    let mut args = vec![
+        "experiment",
+        "--approach",
+        "ontology",
+        "--trials",
+        "3",
+        "--out",
+        &memory,
+    ];
+    args.extend(lifelong);
+    let run = afford(&args);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    for (run_id, out, robots) in [("life", &remote, None), ("fleet", &fleet, Some("2"))] {
+        let mut args = experiment(&server.url(), run_id, "3", out, &lifelong);
+        if let Some(robots) = robots {
+            args.extend(["--robots".to_owned(), robots.to_owned()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = afford(&args);
+        assert_eq!(run.status, 0, "{}", run.stderr);
+    }
+    let read = |path: &str| std::fs::read_to_string(path).unwrap();
+    // One robot: the rules and the policy run over its own copy, so the windows are the same.
+    assert_eq!(
+        read(&memory),
+        read(&remote),
+        "--endpoint changed the lifetime"
+    );
+    // The server holds each lifetime in one graph: every attempt the windows count.
+    let counted = |csv: &str| -> usize {
+        csv.lines()
+            .skip(1)
+            .map(|l| {
+                let c: Vec<&str> = l.split(',').collect();
+                c[2].parse::<f64>().unwrap() * c[5].parse::<f64>().unwrap()
+            })
+            .sum::<f64>()
+            .round() as usize
+    };
+    let graphs = attempts(&server.url());
+    let on_server = |run: &str| -> Vec<usize> {
+        graphs
+            .iter()
+            .filter(|(g, _, _)| g.contains(&format!("/run/{run}/")))
+            .map(|(_, n, _)| *n)
+            .collect()
+    };
+    assert_eq!(
+        on_server("life"),
+        vec![counted(&read(&remote))],
+        "{graphs:?}"
+    );
+    // Two robots' lifetimes, 2 × 27 visits, in one shared graph.
+    let fleet = read(&fleet);
+    let visits: Vec<&str> = fleet
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap())
+        .collect();
+    assert_eq!(visits, ["18", "18", "18"], "{fleet}");
+    assert_eq!(on_server("fleet"), vec![counted(&fleet)], "{graphs:?}");
+}

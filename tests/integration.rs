@@ -44,3 +44,5 @@ mod evidence;
 mod endpoint;
 // The reference curves of every approach, byte for byte.
 mod reference;
+// The lifelong protocol: windows, its first order, save and resume.
+mod lifelong;

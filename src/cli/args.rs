@@ -128,6 +128,8 @@ pub enum Command {
         #[command(flatten)]
         protocol: ProtocolArgs,
         #[command(flatten)]
+        lifelong: LifelongArgs,
+        #[command(flatten)]
         visit: VisitArgs,
         /// Worker threads (results do not depend on it).
         #[arg(long, allow_negative_numbers = true, value_parser = whole_usize)]
@@ -150,7 +152,10 @@ pub enum Command {
         /// Write the curve as CSV (`-`: standard output).
         #[arg(short = 'o', long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
-        /// Save the learned knowledge of the first trial as Turtle importing the ontologies it
+        /// Draw the curves (lifelong: the windows) as a chart, SVG or PNG by extension.
+        #[arg(long, value_name = "FILE.svg|FILE.png")]
+        chart: Option<PathBuf>,
+        /// Save the learned knowledge of the first trial (lifelong: of the lifetime) as Turtle importing the ontologies it
         /// was learned with; with several approaches one file each (kb.ttl → kb-voting.ttl).
         #[arg(long, value_name = "FILE.ttl")]
         save_kb: Option<PathBuf>,
@@ -321,6 +326,32 @@ pub struct ObjectsArgs {
     /// the ontology, whose objects are visited.
     #[arg(long, value_name = "NAME|FILE")]
     pub objects: Option<String>,
+}
+
+/// How an experiment's knowledge lives: emptied at every trial (the paper's), or never.
+#[derive(Debug, Clone, Args)]
+pub struct LifelongArgs {
+    /// paper: every trial starts from an empty knowledge base; lifelong: one knowledge base
+    /// that is never emptied, visiting the objects in --trials orders one after the other (order
+    /// k is the paper's trial k: its permutation and random streams).
+    #[arg(long = "protocol", value_enum, default_value_t = ProtocolArg::Paper)]
+    pub protocol: ProtocolArg,
+    /// Lifelong: the windowed mean's width, in visits (default: ten orders' visits).
+    #[arg(long, value_name = "VISITS", allow_negative_numbers = true, value_parser = at_least_one)]
+    pub window: Option<usize>,
+    /// Lifelong: continue the lifetime of a knowledge base saved with --save-kb (its seed, and
+    /// the order it stopped at, are read from it).
+    #[arg(long = "data", value_name = "KB")]
+    pub data: Option<PathBuf>,
+}
+
+/// The protocols of `experiment`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ProtocolArg {
+    /// Every trial from an empty knowledge base (paper, Section I.B).
+    Paper,
+    /// One knowledge base for the whole run, never emptied.
+    Lifelong,
 }
 
 /// Which objects an experiment visits: one catalogue, or a transfer from one to another.

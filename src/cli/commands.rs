@@ -4,8 +4,8 @@ use super::args::{
     ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
 };
 use super::outputs::{
-    check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes, per_approach,
-    write_outputs,
+    chart_bytes, check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes,
+    per_approach, write_outputs,
 };
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
@@ -36,7 +36,7 @@ pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
 }
 
 /// The nominal episode configuration with this hand.
-fn hand_config(hand: &Hand) -> EpisodeConfig {
+pub(super) fn hand_config(hand: &Hand) -> EpisodeConfig {
     EpisodeConfig {
         gripper: hand.gripper.clone(),
         ..EpisodeConfig::default()
@@ -44,7 +44,7 @@ fn hand_config(hand: &Hand) -> EpisodeConfig {
 }
 
 /// A progress bar on a terminal's standard error; hidden otherwise.
-fn progress_bar(length: usize, what: &str) -> ProgressBar {
+pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(length as u64);
     if std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -188,15 +188,17 @@ pub struct ExperimentArgs {
     pub outcomes: Option<PathBuf>,
     pub hand: Option<String>,
     pub out: Option<PathBuf>,
+    pub chart: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
     pub save_inferred: Option<PathBuf>,
     pub format: ReportFormat,
     pub server: super::args::EndpointArgs,
     pub run_id: Option<String>,
     pub robots: Option<usize>,
+    pub lifelong: super::args::LifelongArgs,
 }
 
-fn approach_of(arg: ApproachArg) -> Approach {
+pub(super) fn approach_of(arg: ApproachArg) -> Approach {
     match arg {
         ApproachArg::Ontology => Approach::Ontology,
         ApproachArg::Voting => Approach::Voting,
@@ -296,6 +298,15 @@ pub fn figures(
 }
 
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
+    if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
+        return super::lifelong::experiment(args, inputs);
+    }
+    if args.lifelong.window.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--window" });
+    }
+    if args.lifelong.data.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--data" });
+    }
     if args.trials == 0 || args.cap == 0 {
         return Err(CliError::Zero {
             command: "experiment",
@@ -315,7 +326,12 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             .collect()
     };
     let (kb_files, inferred_files) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
-    let mut paths: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    let mut paths: Vec<&Path> = args
+        .out
+        .iter()
+        .chain(&args.chart)
+        .map(PathBuf::as_path)
+        .collect();
     paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
     check_outputs(&paths)?;
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
@@ -467,6 +483,18 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             path,
             afford::experiment::curve::curves_csv(&curves).into_bytes(),
         ));
+    }
+    if let Some(path) = &args.chart {
+        let series: Vec<afford::report::Series> = curves
+            .iter()
+            .map(|(label, curve)| afford::report::Series {
+                label: label.clone(),
+                curve: curve.clone(),
+            })
+            .collect();
+        let title = format!("Mean attempts per object position, {} trials", args.trials);
+        let axis = afford::report::XAxis::positions();
+        outputs.push((path, chart_bytes(path, &title, &axis, &series)?));
     }
     if args.save_kb.is_some() || args.save_inferred.is_some() {
         for (index, approach_arg) in args.approaches.iter().enumerate() {

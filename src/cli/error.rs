@@ -71,6 +71,25 @@ pub enum CliError {
         /// Why.
         reason: &'static str,
     },
+    /// A lifelong option given to the paper's protocol, where it has no effect.
+    LifelongOnly {
+        /// The flag.
+        flag: &'static str,
+    },
+    /// `--data` of `experiment --protocol lifelong` that holds no lifetime.
+    NoLifetime {
+        /// The knowledge base.
+        path: PathBuf,
+    },
+    /// `--data` of a lifetime learned with another seed than `--seed`.
+    LifetimeSeed {
+        /// The knowledge base.
+        path: PathBuf,
+        /// Its lifetime's seed.
+        saved: u64,
+        /// The seed given.
+        given: u64,
+    },
     /// The worker threads could not be started: the engine's failure, not the input's.
     Threads {
         /// The thread pool's error.
@@ -157,6 +176,22 @@ impl fmt::Display for CliError {
                 write!(f, "--graph {iri}: expected an absolute IRI ({message})")
             }
             CliError::NotWithEndpoint { flags, reason } => write!(f, "{flags}: {reason}"),
+            CliError::LifelongOnly { flag } => write!(
+                f,
+                "{flag}: expected --protocol lifelong (the paper's protocol empties the knowledge \
+                 base at every trial)"
+            ),
+            CliError::NoLifetime { path } => write!(
+                f,
+                "--data {}: no lifetime in it: expected a knowledge base saved by experiment \
+                 --protocol lifelong --save-kb",
+                path.display()
+            ),
+            CliError::LifetimeSeed { path, saved, given } => write!(
+                f,
+                "--seed {given}: {} continues a lifetime of seed {saved}: expected --seed {saved}",
+                path.display()
+            ),
             CliError::Threads { error } => {
                 write!(f, "--threads: cannot start the worker threads: {error}")
             }

@@ -5,6 +5,7 @@ mod commands;
 mod error;
 mod explain;
 mod inspect;
+mod lifelong;
 mod objects;
 mod outputs;
 mod records;
@@ -114,6 +115,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Experiment {
             approaches,
             protocol,
+            lifelong,
+            chart,
             threads,
             literal,
             voting,
@@ -145,12 +148,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 outcomes,
                 hand: hand.hand,
                 out,
+                chart,
                 save_kb,
                 save_inferred,
                 format,
                 server,
                 run_id,
                 robots,
+                lifelong,
             },
             &inputs,
         ),

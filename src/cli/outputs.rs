@@ -157,6 +157,25 @@ pub fn knowledge_bytes(
     )?)
 }
 
+/// A chart of `series` as the file at `path` asks: PNG for .png (1200 × 750), else SVG.
+pub fn chart_bytes(
+    path: &Path,
+    title: &str,
+    axis: &afford::report::XAxis,
+    series: &[afford::report::Series],
+) -> Result<Vec<u8>, Error> {
+    if path.extension().and_then(|e| e.to_str()) == Some("png") {
+        return afford::report::plot_png_with(title, axis, series, 1200, 750).map_err(|e| {
+            afford::error::EngineError::Chart {
+                figure: path.display().to_string(),
+                message: e.to_string(),
+            }
+            .into()
+        });
+    }
+    Ok(afford::report::plot_svg_with(title, axis, series).into_bytes())
+}
+
 /// Write a command's output files all or nothing (`-` to standard output once the files are
 /// written), then say so.
 pub fn write_outputs(files: &[(&Path, Vec<u8>)]) -> Result<(), Error> {

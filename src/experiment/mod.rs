@@ -5,6 +5,7 @@
 
 pub mod curve;
 pub mod difficulty;
+pub mod lifelong;
 pub mod protocol;
 pub mod remote;
 pub mod setup;
@@ -207,10 +208,7 @@ impl TrialRunner<'_> {
         cap: usize,
         (seed, trial): (u64, u64),
     ) -> Result<TrialRecord, Error> {
-        let rng = &mut StdRng::seed_from_u64(trial_seed(seed, trial));
         let started = Instant::now();
-        // Time inside attempts; the rest of the trial is setup.
-        let mut in_attempts = Duration::ZERO;
         if let Some(fresh) = &self.fresh_store {
             // A new store per trial: oxigraph's in-memory store keeps removed quads' versions,
             // which would slow every later lookup of a long run.
@@ -221,6 +219,25 @@ impl TrialRunner<'_> {
         }
         // A store linked to a server learns into this trial's graphs there.
         self.store.set_trial(trial);
+        self.timings.setup += started.elapsed();
+        self.visit_order(perceived, world, order, cap, (seed, trial))
+    }
+
+    /// Visit the objects of `order` with whatever knowledge the store holds, resetting nothing
+    /// (the lifelong protocol's orders follow each other this way). The policy draws from the
+    /// stream seeded from (seed, trial); the world from its own ([`attempt_stream`]).
+    pub fn visit_order(
+        &mut self,
+        perceived: &[Perceived],
+        world: &dyn World,
+        order: &[usize],
+        cap: usize,
+        (seed, trial): (u64, u64),
+    ) -> Result<TrialRecord, Error> {
+        let rng = &mut StdRng::seed_from_u64(trial_seed(seed, trial));
+        let started = Instant::now();
+        // Time inside attempts; the rest of the order is setup.
+        let mut in_attempts = Duration::ZERO;
         let mut record = TrialRecord {
             order: order.to_vec(),
             attempts: Vec::with_capacity(order.len()),

@@ -207,6 +207,55 @@ where
     })
 }
 
+/// Run `robots` robots' lifetimes at once, all learning into one shared pair of graphs on the
+/// server for the whole run and reading each other's knowledge there. Robot r's lifetime is the
+/// lifelong protocol's with its own stream ([`robot_seed`]); the robots do not wait for each
+/// other, so how their attempts interleave depends on timing.
+pub fn run_fleet_lifetimes<F>(
+    protocol: &super::Protocol,
+    perceived: &[Perceived],
+    world: &dyn World,
+    robots: usize,
+    (seed, orders, cap): (u64, usize, usize),
+    make_runner: F,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<super::lifelong::Lifetime>, Error>
+where
+    F: Fn(usize) -> Result<TrialRunner<'static>, Error> + Sync,
+{
+    use super::lifelong::{Position, run_lifetime};
+    let results: Vec<Result<super::lifelong::Lifetime, Error>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..robots)
+            .map(|robot| {
+                let make_runner = &make_runner;
+                scope.spawn(move || {
+                    let mut runner = make_runner(robot)?;
+                    let start = Position {
+                        seed: robot_seed(seed, robot),
+                        ..Position::default()
+                    };
+                    // Only the first robot reports progress: one tick per order of the lifetime.
+                    let silent = || {};
+                    let tick: &(dyn Fn() + Sync) = if robot == 0 { progress } else { &silent };
+                    run_lifetime(
+                        &mut runner,
+                        protocol,
+                        perceived,
+                        world,
+                        (start, orders, cap),
+                        tick,
+                    )
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a robot's thread does not panic"))
+            .collect()
+    });
+    results.into_iter().collect()
+}
+
 /// The result of a fleet as an experiment's: every robot's trials, robot by robot.
 impl From<FleetResult> for ExperimentResult {
     fn from(fleet: FleetResult) -> Self {

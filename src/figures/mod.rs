@@ -347,7 +347,11 @@ pub fn run(
             None => XAxis::positions(),
             Some(sweep) => {
                 let (label, first) = sweep.axis_label();
-                XAxis { label, first }
+                XAxis {
+                    label,
+                    first,
+                    step: 1,
+                }
             }
         };
         write_atomically(

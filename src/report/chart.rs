@@ -181,7 +181,7 @@ pub(super) fn draw_chart<DB: DrawingBackend>(
         .y_desc("mean attempts")
         .axis_desc_style(layout.font(15.0).color(&BLACK))
         .label_style(layout.font(13.0).color(&BLACK))
-        .x_label_formatter(&|x| format!("{:.0}", x - 1.0 + axis.first as f64))
+        .x_label_formatter(&|x| format!("{:.0}", (x - 1.0) * axis.step as f64 + axis.first as f64))
         .y_label_formatter(&y_label)
         .bold_line_style(BLACK.mix(0.1).stroke_width(1))
         .light_line_style(TRANSPARENT)

@@ -71,6 +71,8 @@ pub struct XAxis {
     pub label: String,
     /// The value shown at position 1 (the next positions count up from it).
     pub first: usize,
+    /// How much each next position adds (1: positions; a window's width: windows of visits).
+    pub step: usize,
 }
 
 impl XAxis {
@@ -79,6 +81,7 @@ impl XAxis {
         XAxis {
             label: "object position".into(),
             first: 1,
+            step: 1,
         }
     }
 }
@@ -126,7 +129,7 @@ pub fn plot_svg(title: &str, series: &[Series]) -> String {
     plot_svg_with(title, &XAxis::positions(), series)
 }
 
-/// [`plot_svg`] over another x axis (a point's position p is drawn at `first + p - 1`).
+/// [`plot_svg`] over another x axis (a point's position p is labelled `first + (p - 1) × step`).
 pub fn plot_svg_with(title: &str, axis: &XAxis, series: &[Series]) -> String {
     try_plot_svg(title, axis, series).unwrap_or_else(|error| error_svg(title, &error))
 }

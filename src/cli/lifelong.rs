@@ -1,0 +1,337 @@
+//! `experiment --protocol lifelong`: one knowledge base for the whole run, reported as windows of
+//! visits; saved with `--save-kb` and continued with `--data`.
+
+use super::args::{Inputs, ReportFormat};
+use super::commands::{ExperimentArgs, approach_of, hand_config, policy_options, progress_bar};
+use super::outputs::{
+    chart_bytes, check_outputs, inferred_bytes, is_stdout, knowledge_bytes, per_approach,
+    write_outputs,
+};
+use super::{CliError, options, report, worlds};
+use afford::approach::{PolicyOptions, RunnerFactory};
+use afford::experiment::lifelong::{self, Lifetime, Position, Window};
+use afford::experiment::{self, TrialRunner, world};
+use afford::session::{Session, SessionOptions};
+use afford::store::{Graph, KnowledgeStore};
+use std::path::{Path, PathBuf};
+
+/// Orders of objects in a window when `--window` is not given.
+const ORDERS_PER_WINDOW: usize = 10;
+
+pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
+    if args.trials == 0 || args.cap == 0 {
+        return Err(CliError::Zero {
+            command: "experiment",
+            flags: "--trials and --cap",
+        });
+    }
+    let level = world::parse_noise_level(&args.noise.noise)?;
+    let keeps_local =
+        args.lifelong.data.is_some() || args.save_kb.is_some() || args.save_inferred.is_some();
+    if args.robots.is_some() && keeps_local {
+        return Err(CliError::NotWithEndpoint {
+            flags: "--robots with --data, --save-kb or --save-inferred",
+            reason: "a fleet's lifetime lives on the server (afford export --endpoint reads it)",
+        });
+    }
+    let several = args.approaches.len() > 1;
+    let files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
+        path.iter()
+            .flat_map(|p| {
+                args.approaches
+                    .iter()
+                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
+            })
+            .collect()
+    };
+    let (kb_files, inferred_files) = (files(&args.save_kb), files(&args.save_inferred));
+    let mut paths: Vec<&Path> = args
+        .out
+        .iter()
+        .chain(&args.chart)
+        .map(PathBuf::as_path)
+        .collect();
+    paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
+    check_outputs(&paths)?;
+    let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    let started = afford::evidence::start_time()?;
+    let data: Vec<PathBuf> = args.lifelong.data.iter().cloned().collect();
+    let session = Session::open(&SessionOptions {
+        visit: args.visit.clone(),
+        ..options(inputs, &data)
+    })?;
+    // Where the lifetime resumes, and what it had learned (without what saving it added).
+    let saved = match &args.lifelong.data {
+        None => None,
+        Some(path) => {
+            let position = lifelong::saved_position(&session.store, &session.queries)?
+                .ok_or_else(|| CliError::NoLifetime { path: path.clone() })?;
+            if position.seed != args.seed {
+                return Err(CliError::LifetimeSeed {
+                    path: path.clone(),
+                    saved: position.seed,
+                    given: args.seed,
+                });
+            }
+            Some((position, session.store.triples(&[Graph::Learned])?))
+        }
+    };
+    let protocol =
+        experiment::Protocol::new(session.visits.iter().map(|(_, r)| r.clone()).collect());
+    if protocol.blocks.len() > 1 && args.outcomes.is_some() {
+        return Err(CliError::OutcomesWithTransfer);
+    }
+    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
+    let names: Vec<&str> = args
+        .approaches
+        .iter()
+        .map(|a| approach_of(*a).name())
+        .collect();
+    let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
+    let hand = session.hands.select(args.hand.as_deref())?;
+    let options = PolicyOptions {
+        switch: args.hybrid.switch,
+        diagnosis: !args.hybrid.no_diagnosis,
+        ..policy_options(args.literal, &args.voting)?
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|error| CliError::Threads { error })?;
+    let visits = pool.install(|| {
+        worlds::visits(
+            &session,
+            args.outcomes.as_deref(),
+            &hand_config(&hand),
+            level,
+            args.noise.episodes,
+            args.seed,
+        )
+    })?;
+    let width = args
+        .lifelong
+        .window
+        .unwrap_or(ORDERS_PER_WINDOW * protocol.positions());
+    let world_text = match visits.outcomes {
+        experiment::Outcomes::Table(_) => visits.describe(),
+        _ => format!("{} · hand {}", visits.describe(), hand.id),
+    };
+    let mut series: Vec<(String, Vec<Window>)> = Vec::new();
+    let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
+    let mut start_visits = 0;
+    for (index, approach_arg) in args.approaches.iter().enumerate() {
+        let factory = RunnerFactory {
+            documents: &session.documents,
+            queries: &session.queries,
+            oracle: &visits.oracle,
+            approach: approach_of(*approach_arg),
+            options: options.clone(),
+        };
+        let remote = remotes.get(index).cloned().flatten();
+        let bar = progress_bar(args.trials, factory.approach.name());
+        let progress = || bar.inc(1);
+        let clock = std::time::Instant::now();
+        let cap = args.cap;
+        let (lifetimes, runner) = match (&remote, args.robots) {
+            (Some(remote), Some(robots)) => {
+                let lifetimes = experiment::remote::run_fleet_lifetimes(
+                    &protocol,
+                    &visits.perceived,
+                    visits.world(),
+                    robots,
+                    (args.seed, args.trials, cap),
+                    |robot| remote.runner(&factory, Some(robot)),
+                    &progress,
+                )?;
+                (lifetimes, None)
+            }
+            _ => {
+                let mut runner: TrialRunner = match &remote {
+                    Some(remote) => remote.runner(&factory, None)?,
+                    None => factory.runner()?,
+                };
+                let start = match &saved {
+                    Some((position, triples)) => {
+                        let rules = runner.writer.rules().clone();
+                        runner.writer = lifelong::resume(&runner.store, rules, triples.clone())?;
+                        *position
+                    }
+                    None => Position {
+                        seed: args.seed,
+                        ..Position::default()
+                    },
+                };
+                let lifetime = lifelong::run_lifetime(
+                    &mut runner,
+                    &protocol,
+                    &visits.perceived,
+                    visits.world(),
+                    (start, args.trials, cap),
+                    &progress,
+                )?;
+                (vec![lifetime], Some(runner))
+            }
+        };
+        bar.finish_and_clear();
+        let elapsed = clock.elapsed();
+        let first = &lifetimes[0];
+        start_visits = first.start.visits;
+        let all: Vec<&[lifelong::VisitRecord]> =
+            lifetimes.iter().map(|l| l.visits.as_slice()).collect();
+        let windows = lifelong::windows(&all, first.start.visits, width);
+        let name = match args.robots {
+            Some(robots) => format!("{}-fleet{robots}", first.policy),
+            None => first.policy.clone(),
+        };
+        if args.format == ReportFormat::Table {
+            let store = runner.as_ref().map(|r| &r.store);
+            let text = lifetime_text(&args, &lifetimes, &windows, &world_text, store)?;
+            report(
+                &format!("{text}{:.2} s\n\n", elapsed.as_secs_f64()),
+                stdout_taken,
+            );
+        }
+        series.push((name, windows));
+        if let Some(runner) = runner {
+            if let Some(path) = kb_files.get(index) {
+                let run = super::trust::RunRecord {
+                    seed: args.seed,
+                    hand: &hand.id,
+                    outcomes: args.outcomes.as_deref(),
+                    noise: level,
+                    episodes: args.noise.episodes,
+                    started,
+                };
+                super::trust::record_evidence(&runner.store, &session.queries, &run)?;
+                runner
+                    .store
+                    .insert_triples(&lifelong::position_triples(&first.end()), Graph::Learned)
+                    .map_err(afford::Error::from)?;
+                outputs.push((
+                    path,
+                    knowledge_bytes(&runner.store, path, &session.documents)?,
+                ));
+            }
+            if let Some(path) = inferred_files.get(index) {
+                outputs.push((path, inferred_bytes(&runner.store, path)?));
+            }
+        }
+    }
+    match args.format {
+        ReportFormat::Table => {}
+        ReportFormat::Csv => report(&lifelong::windows_csv(&series), stdout_taken),
+        ReportFormat::Json => report(&windows_json(&series), stdout_taken),
+    }
+    if let Some(path) = &args.out {
+        outputs.push((path, lifelong::windows_csv(&series).into_bytes()));
+    }
+    if let Some(path) = &args.chart {
+        let curves: Vec<afford::report::Series> = series
+            .iter()
+            .map(|(label, windows)| afford::report::Series {
+                label: label.clone(),
+                curve: lifelong::windows_curve(windows, args.cap),
+            })
+            .collect();
+        let axis = afford::report::XAxis {
+            label: format!("visit (the last of each window of {width})"),
+            first: start_visits + width,
+            step: width,
+        };
+        let title =
+            format!("Lifelong learning: mean attempts per visit, windows of {width} visits");
+        outputs.push((path, chart_bytes(path, &title, &axis, &curves)?));
+    }
+    Ok(write_outputs(&outputs)?)
+}
+
+/// One approach's lifetime as text: the header, a line per window, the timings and what the
+/// knowledge base holds at the end.
+fn lifetime_text(
+    args: &ExperimentArgs,
+    lifetimes: &[Lifetime],
+    windows: &[Window],
+    world: &str,
+    store: Option<&KnowledgeStore>,
+) -> Result<String, afford::Error> {
+    let first = &lifetimes[0];
+    let end = first.end();
+    let made: usize = lifetimes
+        .iter()
+        .map(|l| l.end().attempts - l.start.attempts)
+        .sum();
+    let mut out = format!(
+        "approach {} · lifelong · orders {}-{} ({} visits, {made} attempts{}) · seed {} · cap {} · world: {world}\n",
+        first.policy,
+        first.start.orders + 1,
+        end.orders,
+        end.visits - first.start.visits,
+        match lifetimes.len() {
+            1 => String::new(),
+            n => format!(", each of {n} robots"),
+        },
+        args.seed,
+        args.cap,
+    );
+    out += "first_visit  last_visit  mean_attempts  ci95_low  ci95_high  cap_hits\n";
+    for w in windows {
+        out += &format!(
+            "{:>11}  {:>10}  {:>13.3}  {:>8.3}  {:>9.3}  {:>8}\n",
+            w.first_visit, w.last_visit, w.mean, w.ci95_low, w.ci95_high, w.cap_hits
+        );
+    }
+    let mut timings = afford::experiment::AttemptTimings::default();
+    for lifetime in lifetimes {
+        timings += lifetime.timings;
+    }
+    let [choose, write, rules, outcome] = timings.micros_per_attempt();
+    out += &format!(
+        "µs per attempt (thread time): choose {choose:.1} / write {write:.1} / rules {rules:.1} / outcome {outcome:.2}\n"
+    );
+    if let Some(store) = store {
+        out += &format!(
+            "knowledge: {} learned triples, {} learned classes, after {} attempts in its lifetime\n",
+            store.len(Graph::Learned)?,
+            learned_classes(store)?,
+            end.attempts
+        );
+    }
+    Ok(out)
+}
+
+/// The OWL classes of the learned namespace in the learned graph (object types and actions).
+fn learned_classes(store: &KnowledgeStore) -> Result<usize, afford::Error> {
+    use afford::ontology::vocab::{LEARNED, OWL, RDF};
+    let (rdf_type, class) = (format!("{RDF}type"), format!("{OWL}Class"));
+    Ok(store
+        .triples(&[Graph::Learned])?
+        .iter()
+        .filter(|t| {
+            t.predicate.as_str() == rdf_type
+                && t.object.to_string() == format!("<{class}>")
+                && t.subject.to_string().starts_with(&format!("<{LEARNED}"))
+        })
+        .count())
+}
+
+/// The windows as JSON, per approach.
+fn windows_json(series: &[(String, Vec<Window>)]) -> String {
+    let approaches: Vec<serde_json::Value> = series
+        .iter()
+        .map(|(name, windows)| {
+            serde_json::json!({
+                "approach": name,
+                "windows": windows.iter().map(|w| serde_json::json!({
+                    "first_visit": w.first_visit,
+                    "last_visit": w.last_visit,
+                    "mean_attempts": w.mean,
+                    "ci95_low": w.ci95_low,
+                    "ci95_high": w.ci95_high,
+                    "visits": w.visits,
+                    "cap_hits": w.cap_hits,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    super::records::json_text(&serde_json::Value::Array(approaches))
+}
