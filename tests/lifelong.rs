@@ -131,7 +131,12 @@ fn the_first_order_of_a_lifetime_is_the_papers_first_trial() {
         "1",
         "-o",
         &paper,
+        "--chart",
+        &outputs.path("paper.png"),
     ]));
+    // The paper's protocol draws its curves too.
+    let png = std::fs::read(outputs.path("paper.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let window = rows(&std::fs::read_to_string(&life).unwrap());
     let trial = super::util::curve_rows(&std::fs::read_to_string(&paper).unwrap());
     let attempts: f64 = trial.iter().map(|r| r.mean).sum();
