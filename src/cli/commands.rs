@@ -297,24 +297,26 @@ pub fn figures(
     Ok(())
 }
 
-pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
-    if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
-        return super::lifelong::experiment(args, inputs);
-    }
-    if args.lifelong.window.is_some() {
-        return Err(CliError::LifelongOnly { flag: "--window" });
-    }
-    if args.lifelong.data.is_some() {
-        return Err(CliError::LifelongOnly { flag: "--data" });
-    }
+/// The noise level of an experiment, once its counts are checked to be at least 1.
+pub(super) fn checked_level(args: &ExperimentArgs) -> Result<u8, CliError> {
     if args.trials == 0 || args.cap == 0 {
         return Err(CliError::Zero {
             command: "experiment",
             flags: "--trials and --cap",
         });
     }
-    let level = world::parse_noise_level(&args.noise.noise)?;
-    // Every output file, one per approach for a saved graph when there are several.
+    Ok(world::parse_noise_level(&args.noise.noise)?)
+}
+
+/// An experiment's saved graphs, one per approach when there are several, and whether an
+/// output is standard output; every output file is checked before any work.
+pub(super) struct ExperimentFiles {
+    pub kb: Vec<PathBuf>,
+    pub inferred: Vec<PathBuf>,
+    pub stdout_taken: bool,
+}
+
+pub(super) fn experiment_files(args: &ExperimentArgs) -> Result<ExperimentFiles, CliError> {
     let several = args.approaches.len() > 1;
     let graph_files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
         path.iter()
@@ -325,16 +327,80 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             })
             .collect()
     };
-    let (kb_files, inferred_files) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
+    let (kb, inferred) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
     let mut paths: Vec<&Path> = args
         .out
         .iter()
         .chain(&args.chart)
         .map(PathBuf::as_path)
         .collect();
-    paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
+    paths.extend(kb.iter().chain(&inferred).map(PathBuf::as_path));
     check_outputs(&paths)?;
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    Ok(ExperimentFiles {
+        kb,
+        inferred,
+        stdout_taken,
+    })
+}
+
+/// The world an experiment runs in, with its hand, the policies' options and the worker pool.
+pub(super) struct ExperimentWorld {
+    pub hand: Hand,
+    pub options: PolicyOptions,
+    pub pool: rayon::ThreadPool,
+    pub visits: experiment::Visits,
+}
+
+pub(super) fn experiment_world(
+    args: &ExperimentArgs,
+    session: &Session,
+    level: u8,
+) -> Result<ExperimentWorld, CliError> {
+    let hand = session.hands.select(args.hand.as_deref())?;
+    let options = PolicyOptions {
+        switch: args.hybrid.switch,
+        diagnosis: !args.hybrid.no_diagnosis,
+        ..policy_options(args.literal, &args.voting)?
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|error| CliError::Threads { error })?;
+    let visits = pool.install(|| {
+        worlds::visits(
+            session,
+            args.outcomes.as_deref(),
+            &hand_config(&hand),
+            level,
+            args.noise.episodes,
+            args.seed,
+        )
+    })?;
+    Ok(ExperimentWorld {
+        hand,
+        options,
+        pool,
+        visits,
+    })
+}
+
+pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
+    if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
+        return super::lifelong::experiment(args, inputs);
+    }
+    if args.lifelong.window.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--window" });
+    }
+    if args.lifelong.data.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--data" });
+    }
+    let level = checked_level(&args)?;
+    let ExperimentFiles {
+        kb: kb_files,
+        inferred: inferred_files,
+        stdout_taken,
+    } = experiment_files(&args)?;
     let started = afford::evidence::start_time()?;
     let session = Session::open(&SessionOptions {
         visit: args.visit.clone(),
@@ -362,31 +428,17 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         .map(|a| approach_of(*a).name())
         .collect();
     let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
-    let hand = session.hands.select(args.hand.as_deref())?;
-    let options = PolicyOptions {
-        switch: args.hybrid.switch,
-        diagnosis: !args.hybrid.no_diagnosis,
-        ..policy_options(args.literal, &args.voting)?
-    };
+    let ExperimentWorld {
+        hand,
+        options,
+        pool,
+        visits,
+    } = experiment_world(&args, &session, level)?;
     let config = ExperimentConfig {
         trials: args.trials,
         seed: args.seed,
         cap: args.cap,
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|error| CliError::Threads { error })?;
-    let visits = pool.install(|| {
-        worlds::visits(
-            &session,
-            args.outcomes.as_deref(),
-            &hand_config(&hand),
-            level,
-            args.noise.episodes,
-            args.seed,
-        )
-    })?;
     let factory = |approach| RunnerFactory {
         documents: &session.documents,
         queries: &session.queries,

@@ -2,15 +2,15 @@
 //! visits; saved with `--save-kb` and continued with `--data`.
 
 use super::args::{Inputs, ReportFormat};
-use super::commands::{ExperimentArgs, approach_of, hand_config, policy_options, progress_bar};
-use super::outputs::{
-    chart_bytes, check_outputs, inferred_bytes, is_stdout, knowledge_bytes, per_approach,
-    write_outputs,
+use super::commands::{
+    ExperimentArgs, ExperimentFiles, ExperimentWorld, approach_of, checked_level, experiment_files,
+    experiment_world, progress_bar,
 };
-use super::{CliError, options, report, worlds};
-use afford::approach::{PolicyOptions, RunnerFactory};
+use super::outputs::{chart_bytes, inferred_bytes, knowledge_bytes, write_outputs};
+use super::{CliError, options, report};
+use afford::approach::RunnerFactory;
 use afford::experiment::lifelong::{self, Lifetime, Position, Window};
-use afford::experiment::{self, TrialRunner, world};
+use afford::experiment::{self, TrialRunner};
 use afford::session::{Session, SessionOptions};
 use afford::store::{Graph, KnowledgeStore};
 use std::path::{Path, PathBuf};
@@ -19,13 +19,7 @@ use std::path::{Path, PathBuf};
 const ORDERS_PER_WINDOW: usize = 10;
 
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
-    if args.trials == 0 || args.cap == 0 {
-        return Err(CliError::Zero {
-            command: "experiment",
-            flags: "--trials and --cap",
-        });
-    }
-    let level = world::parse_noise_level(&args.noise.noise)?;
+    let level = checked_level(&args)?;
     let keeps_local =
         args.lifelong.data.is_some() || args.save_kb.is_some() || args.save_inferred.is_some();
     if args.robots.is_some() && keeps_local {
@@ -34,26 +28,11 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             reason: "a fleet's lifetime lives on the server (afford export --endpoint reads it)",
         });
     }
-    let several = args.approaches.len() > 1;
-    let files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
-        path.iter()
-            .flat_map(|p| {
-                args.approaches
-                    .iter()
-                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
-            })
-            .collect()
-    };
-    let (kb_files, inferred_files) = (files(&args.save_kb), files(&args.save_inferred));
-    let mut paths: Vec<&Path> = args
-        .out
-        .iter()
-        .chain(&args.chart)
-        .map(PathBuf::as_path)
-        .collect();
-    paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
-    check_outputs(&paths)?;
-    let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    let ExperimentFiles {
+        kb: kb_files,
+        inferred: inferred_files,
+        stdout_taken,
+    } = experiment_files(&args)?;
     let started = afford::evidence::start_time()?;
     let data: Vec<PathBuf> = args.lifelong.data.iter().cloned().collect();
     let session = Session::open(&SessionOptions {
@@ -88,26 +67,12 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         .map(|a| approach_of(*a).name())
         .collect();
     let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
-    let hand = session.hands.select(args.hand.as_deref())?;
-    let options = PolicyOptions {
-        switch: args.hybrid.switch,
-        diagnosis: !args.hybrid.no_diagnosis,
-        ..policy_options(args.literal, &args.voting)?
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|error| CliError::Threads { error })?;
-    let visits = pool.install(|| {
-        worlds::visits(
-            &session,
-            args.outcomes.as_deref(),
-            &hand_config(&hand),
-            level,
-            args.noise.episodes,
-            args.seed,
-        )
-    })?;
+    let ExperimentWorld {
+        hand,
+        options,
+        visits,
+        ..
+    } = experiment_world(&args, &session, level)?;
     let width = args
         .lifelong
         .window

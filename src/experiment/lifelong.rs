@@ -335,3 +335,70 @@ pub fn resume(
     rules.saturate_graphs(store, &[Graph::Learned])?;
     Ok(KnowledgeWriter::resume(rules, store)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn visit(attempts: usize) -> VisitRecord {
+        VisitRecord {
+            object: 0,
+            attempts,
+            capped: attempts >= 4,
+        }
+    }
+
+    #[test]
+    fn windows_number_visits_over_the_lifetime_and_pool_robots() {
+        let one: Vec<VisitRecord> = [1, 3, 1, 1, 4].into_iter().map(visit).collect();
+        let windows = windows(&[&one], 9, 2);
+        let spans: Vec<(usize, usize, usize)> = windows
+            .iter()
+            .map(|w| (w.first_visit, w.last_visit, w.visits))
+            .collect();
+        // Resumed after 9 visits: numbers 10-14, the last window short.
+        assert_eq!(spans, vec![(10, 11, 2), (12, 13, 2), (14, 14, 1)]);
+        assert_eq!(windows[0].mean, 2.0);
+        assert_eq!((windows[2].mean, windows[2].cap_hits), (4.0, 1));
+        let other: Vec<VisitRecord> = [1, 1].into_iter().map(visit).collect();
+        let pooled = super::windows(&[&one, &other], 0, 2);
+        assert_eq!((pooled[0].visits, pooled[0].mean), (4, 1.5));
+        assert_eq!(pooled[1].visits, 2);
+    }
+
+    #[test]
+    fn what_saving_adds_is_left_out_of_the_learned_part() {
+        let n = |iri: &str| NamedNode::new_unchecked(iri);
+        let rdf_type = n(&format!("{RDF}type"));
+        let attempt = Triple::new(
+            n(&format!("{LEARNED_ONTOLOGY}#Attempt00001")),
+            rdf_type.clone(),
+            n(&format!("{OWL}Class")),
+        );
+        let mut saved = vec![
+            attempt.clone(),
+            Triple::new(
+                n(LEARNED_ONTOLOGY),
+                rdf_type.clone(),
+                n(&format!("{OWL}Ontology")),
+            ),
+            Triple::new(
+                n(&format!("{LEARNED_ONTOLOGY}#run")),
+                rdf_type.clone(),
+                n(&format!("{PROV}Activity")),
+            ),
+            Triple::new(
+                n(&format!("{LEARNED_ONTOLOGY}#run")),
+                n(&format!("{EVIDENCE}seed")),
+                Literal::from(1),
+            ),
+        ];
+        saved.extend(position_triples(&Position {
+            seed: 1,
+            orders: 2,
+            visits: 18,
+            attempts: 20,
+        }));
+        assert_eq!(learned_part(saved), vec![attempt]);
+    }
+}
