@@ -5,7 +5,11 @@ use super::args::{
 };
 use super::outputs::{
     chart_bytes, check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes,
-    per_approach, write_outputs,
+    write_outputs,
+};
+use super::setup::{
+    ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
+    experiment_world,
 };
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
@@ -13,7 +17,6 @@ use afford::approach::{Approach, PolicyOptions, RunnerFactory};
 use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
-use afford::experiment::world;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::policy::voting::{Terms, Ties};
@@ -297,94 +300,6 @@ pub fn figures(
     Ok(())
 }
 
-/// The noise level of an experiment, once its counts are checked to be at least 1.
-pub(super) fn checked_level(args: &ExperimentArgs) -> Result<u8, CliError> {
-    if args.trials == 0 || args.cap == 0 {
-        return Err(CliError::Zero {
-            command: "experiment",
-            flags: "--trials and --cap",
-        });
-    }
-    Ok(world::parse_noise_level(&args.noise.noise)?)
-}
-
-/// An experiment's saved graphs, one per approach when there are several, and whether an
-/// output is standard output; every output file is checked before any work.
-pub(super) struct ExperimentFiles {
-    pub kb: Vec<PathBuf>,
-    pub inferred: Vec<PathBuf>,
-    pub stdout_taken: bool,
-}
-
-pub(super) fn experiment_files(args: &ExperimentArgs) -> Result<ExperimentFiles, CliError> {
-    let several = args.approaches.len() > 1;
-    let graph_files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
-        path.iter()
-            .flat_map(|p| {
-                args.approaches
-                    .iter()
-                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
-            })
-            .collect()
-    };
-    let (kb, inferred) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
-    let mut paths: Vec<&Path> = args
-        .out
-        .iter()
-        .chain(&args.chart)
-        .map(PathBuf::as_path)
-        .collect();
-    paths.extend(kb.iter().chain(&inferred).map(PathBuf::as_path));
-    check_outputs(&paths)?;
-    let stdout_taken = paths.iter().any(|p| is_stdout(p));
-    Ok(ExperimentFiles {
-        kb,
-        inferred,
-        stdout_taken,
-    })
-}
-
-/// The world an experiment runs in, with its hand, the policies' options and the worker pool.
-pub(super) struct ExperimentWorld {
-    pub hand: Hand,
-    pub options: PolicyOptions,
-    pub pool: rayon::ThreadPool,
-    pub visits: experiment::Visits,
-}
-
-pub(super) fn experiment_world(
-    args: &ExperimentArgs,
-    session: &Session,
-    level: u8,
-) -> Result<ExperimentWorld, CliError> {
-    let hand = session.hands.select(args.hand.as_deref())?;
-    let options = PolicyOptions {
-        switch: args.hybrid.switch,
-        diagnosis: !args.hybrid.no_diagnosis,
-        ..policy_options(args.literal, &args.voting)?
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|error| CliError::Threads { error })?;
-    let visits = pool.install(|| {
-        worlds::visits(
-            session,
-            args.outcomes.as_deref(),
-            &hand_config(&hand),
-            level,
-            args.noise.episodes,
-            args.seed,
-        )
-    })?;
-    Ok(ExperimentWorld {
-        hand,
-        options,
-        pool,
-        visits,
-    })
-}
-
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
     if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
         return super::lifelong::experiment(args, inputs);
@@ -419,15 +334,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             reason: "a fleet runs the paper's one block",
         });
     }
-    // The server is asked before any work: one that is down is reported at once.
-    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
-    // Each approach's run, checked to be new on the server, also before any work.
-    let names: Vec<&str> = args
-        .approaches
-        .iter()
-        .map(|a| approach_of(*a).name())
-        .collect();
-    let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
+    let remotes = approach_runs(&args, &session)?;
     let ExperimentWorld {
         hand,
         options,

@@ -2,11 +2,12 @@
 //! visits; saved with `--save-kb` and continued with `--data`.
 
 use super::args::{Inputs, ReportFormat};
-use super::commands::{
-    ExperimentArgs, ExperimentFiles, ExperimentWorld, approach_of, checked_level, experiment_files,
-    experiment_world, progress_bar,
-};
+use super::commands::{ExperimentArgs, approach_of, progress_bar};
 use super::outputs::{chart_bytes, inferred_bytes, knowledge_bytes, write_outputs};
+use super::setup::{
+    ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
+    experiment_world,
+};
 use super::{CliError, options, report};
 use afford::approach::RunnerFactory;
 use afford::experiment::lifelong::{self, Lifetime, Position, Window};
@@ -60,13 +61,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     if protocol.blocks.len() > 1 && args.outcomes.is_some() {
         return Err(CliError::OutcomesWithTransfer);
     }
-    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
-    let names: Vec<&str> = args
-        .approaches
-        .iter()
-        .map(|a| approach_of(*a).name())
-        .collect();
-    let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
+    let remotes = approach_runs(&args, &session)?;
     let ExperimentWorld {
         hand,
         options,

@@ -10,6 +10,7 @@ mod objects;
 mod outputs;
 mod records;
 pub(crate) mod server;
+mod setup;
 mod trust;
 mod visit;
 mod worlds;

@@ -1,0 +1,115 @@
+//! What both protocols of `experiment` check and build before any work: the counts and noise
+//! level, the output files, the server's runs and the world.
+
+use super::args::ApproachArg;
+use super::commands::{ExperimentArgs, approach_of, hand_config, policy_options};
+use super::outputs::{check_outputs, is_stdout, per_approach};
+use super::{CliError, worlds};
+use afford::approach::PolicyOptions;
+use afford::experiment::{self, remote::RemoteRun, world};
+use afford::hands::Hand;
+use afford::session::Session;
+use std::path::{Path, PathBuf};
+
+/// The noise level of an experiment, once its counts are checked to be at least 1.
+pub(super) fn checked_level(args: &ExperimentArgs) -> Result<u8, CliError> {
+    if args.trials == 0 || args.cap == 0 {
+        return Err(CliError::Zero {
+            command: "experiment",
+            flags: "--trials and --cap",
+        });
+    }
+    Ok(world::parse_noise_level(&args.noise.noise)?)
+}
+
+/// An experiment's saved graphs, one per approach when there are several, and whether an
+/// output is standard output; every output file is checked before any work.
+pub(super) struct ExperimentFiles {
+    pub kb: Vec<PathBuf>,
+    pub inferred: Vec<PathBuf>,
+    pub stdout_taken: bool,
+}
+
+pub(super) fn experiment_files(args: &ExperimentArgs) -> Result<ExperimentFiles, CliError> {
+    let several = args.approaches.len() > 1;
+    let graph_files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
+        path.iter()
+            .flat_map(|p| {
+                args.approaches
+                    .iter()
+                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
+            })
+            .collect()
+    };
+    let (kb, inferred) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
+    let mut paths: Vec<&Path> = args
+        .out
+        .iter()
+        .chain(&args.chart)
+        .map(PathBuf::as_path)
+        .collect();
+    paths.extend(kb.iter().chain(&inferred).map(PathBuf::as_path));
+    check_outputs(&paths)?;
+    let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    Ok(ExperimentFiles {
+        kb,
+        inferred,
+        stdout_taken,
+    })
+}
+
+/// The world an experiment runs in, with its hand, the policies' options and the worker pool.
+pub(super) struct ExperimentWorld {
+    pub hand: Hand,
+    pub options: PolicyOptions,
+    pub pool: rayon::ThreadPool,
+    pub visits: experiment::Visits,
+}
+
+pub(super) fn experiment_world(
+    args: &ExperimentArgs,
+    session: &Session,
+    level: u8,
+) -> Result<ExperimentWorld, CliError> {
+    let hand = session.hands.select(args.hand.as_deref())?;
+    let options = PolicyOptions {
+        switch: args.hybrid.switch,
+        diagnosis: !args.hybrid.no_diagnosis,
+        ..policy_options(args.literal, &args.voting)?
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|error| CliError::Threads { error })?;
+    let visits = pool.install(|| {
+        worlds::visits(
+            session,
+            args.outcomes.as_deref(),
+            &hand_config(&hand),
+            level,
+            args.noise.episodes,
+            args.seed,
+        )
+    })?;
+    Ok(ExperimentWorld {
+        hand,
+        options,
+        pool,
+        visits,
+    })
+}
+
+/// Each approach's run on the server (none without `--endpoint`), asked before any work: a
+/// server that is down is reported at once, and each approach's run is checked to be new there.
+pub(super) fn approach_runs(
+    args: &ExperimentArgs,
+    session: &Session,
+) -> Result<Vec<Option<RemoteRun>>, CliError> {
+    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), session)?;
+    let names: Vec<&str> = args
+        .approaches
+        .iter()
+        .map(|a: &ApproachArg| approach_of(*a).name())
+        .collect();
+    Ok(super::server::runs(remote.as_ref(), &names, session)?)
+}
