@@ -53,3 +53,5 @@ mod outputs;
 mod results;
 // One shape for every command, the ontology's source, init, query --show, man pages (issue 25).
 mod shape;
+// The lifelong protocol: windows, its first order, save and resume.
+mod lifelong;

@@ -4,17 +4,20 @@ use super::args::{
     ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
 };
 use super::outputs::{
-    check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
-    knowledge_bytes, per_approach, write_outputs,
+    chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes,
+    write_outputs,
 };
 use super::results::{Summary, Transfer, curves_json, summaries_json};
+use super::setup::{
+    ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
+    experiment_world,
+};
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
 use afford::approach::{Approach, PolicyOptions, RunnerFactory};
 use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
-use afford::experiment::world;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
@@ -38,7 +41,7 @@ pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
 }
 
 /// The nominal episode configuration with this hand.
-fn hand_config(hand: &Hand) -> EpisodeConfig {
+pub(super) fn hand_config(hand: &Hand) -> EpisodeConfig {
     EpisodeConfig {
         gripper: hand.gripper.clone(),
         ..EpisodeConfig::default()
@@ -196,6 +199,7 @@ pub struct ExperimentArgs {
     pub outcomes: Option<PathBuf>,
     pub hand: Option<String>,
     pub out: Option<PathBuf>,
+    pub chart: Option<PathBuf>,
     pub save_kb: Option<PathBuf>,
     pub save_inferred: Option<PathBuf>,
     pub summary: Option<PathBuf>,
@@ -205,6 +209,7 @@ pub struct ExperimentArgs {
     pub robots: Option<usize>,
     /// Print the developer's figures (time per attempt by stage).
     pub verbose: bool,
+    pub lifelong: super::args::LifelongArgs,
 }
 
 /// What a run compares its curve with, printed under it.
@@ -215,7 +220,7 @@ enum Comparison {
     Fleet(String),
 }
 
-fn approach_of(arg: ApproachArg) -> Approach {
+pub(super) fn approach_of(arg: ApproachArg) -> Approach {
     match arg {
         ApproachArg::Ontology => Approach::Ontology,
         ApproachArg::Voting => Approach::Voting,
@@ -334,44 +339,22 @@ pub fn figures(
 }
 
 pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
-    if args.trials == 0 || args.cap == 0 {
-        return Err(CliError::Zero {
-            command: "experiment",
-            flags: "--trials and --cap",
-        });
+    if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
+        return super::lifelong::experiment(args, inputs);
     }
-    let level = world::parse_noise_level(&args.noise.noise)?;
-    // Every output file, one per approach for a saved graph when there are several.
-    let several = args.approaches.len() > 1;
-    let graph_files = |path: &Option<PathBuf>| -> Vec<PathBuf> {
-        path.iter()
-            .flat_map(|p| {
-                args.approaches
-                    .iter()
-                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
-            })
-            .collect()
-    };
-    let (kb_files, inferred_files) = (graph_files(&args.save_kb), graph_files(&args.save_inferred));
-    let mut paths: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
-    paths.extend(args.summary.as_deref());
-    paths.extend(kb_files.iter().chain(&inferred_files).map(PathBuf::as_path));
-    check_outputs(&paths)?;
-    if let Some(path) = &args.summary {
-        format_for(path, "the summary", &[FileFormat::Json])?;
+    if args.lifelong.window.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--window" });
     }
-    let out_format = args
-        .out
-        .as_deref()
-        .map(|p| format_for(p, "the curves", &[FileFormat::Csv, FileFormat::Json]))
-        .transpose()?;
-    for path in &kb_files {
-        check_graph_output(path, "the knowledge base")?;
+    if args.lifelong.data.is_some() {
+        return Err(CliError::LifelongOnly { flag: "--data" });
     }
-    for path in &inferred_files {
-        check_graph_output(path, "the inferred graph")?;
-    }
-    let stdout_taken = paths.iter().any(|p| is_stdout(p));
+    let level = checked_level(&args)?;
+    let ExperimentFiles {
+        kb: kb_files,
+        inferred: inferred_files,
+        stdout_taken,
+        out_format,
+    } = experiment_files(&args)?;
     let started = afford::evidence::start_time()?;
     let session = super::open(&SessionOptions {
         visit: args.visit.clone(),
@@ -394,40 +377,18 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             reason: "a fleet runs the paper's one block",
         });
     }
-    // The server is asked before any work: one that is down is reported at once.
-    let remote = super::server::open_run(&args.server, args.run_id.as_deref(), &session)?;
-    // Each approach's run, checked to be new on the server, also before any work.
-    let names: Vec<&str> = args
-        .approaches
-        .iter()
-        .map(|a| approach_of(*a).name())
-        .collect();
-    let remotes = super::server::runs(remote.as_ref(), &names, &session)?;
-    let hand = session.hands.select(args.hand.as_deref())?;
-    let options = PolicyOptions {
-        switch: args.hybrid.switch,
-        diagnosis: !args.hybrid.no_diagnosis,
-        ..policy_options(args.literal, &args.voting)?
-    };
+    let remotes = approach_runs(&args, &session)?;
+    let ExperimentWorld {
+        hand,
+        options,
+        pool,
+        visits,
+    } = experiment_world(&args, &session, level)?;
     let config = ExperimentConfig {
         trials: args.trials,
         seed: args.seed,
         cap: args.cap,
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|error| CliError::Threads { error })?;
-    let visits = pool.install(|| {
-        worlds::visits(
-            &session,
-            args.outcomes.as_deref(),
-            &hand_config(&hand),
-            level,
-            (args.noise.episodes, args.seed),
-            args.verbose,
-        )
-    })?;
     let factory = |approach| RunnerFactory {
         documents: &session.documents,
         queries: &session.queries,
@@ -546,6 +507,18 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     }
     if let Some(path) = &args.summary {
         outputs.push((path, summaries_json(&results).into_bytes()));
+    }
+    if let Some(path) = &args.chart {
+        let series: Vec<afford::report::Series> = curves
+            .iter()
+            .map(|(label, curve)| afford::report::Series {
+                label: label.clone(),
+                curve: curve.clone(),
+            })
+            .collect();
+        let title = format!("Mean attempts per object position, {} trials", args.trials);
+        let axis = afford::report::XAxis::positions();
+        outputs.push((path, chart_bytes(path, &title, &axis, &series)?));
     }
     if args.save_kb.is_some() || args.save_inferred.is_some() {
         for (index, approach_arg) in args.approaches.iter().enumerate() {

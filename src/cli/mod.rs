@@ -8,12 +8,14 @@ pub mod flags;
 mod init;
 mod inspect;
 mod manual;
+mod lifelong;
 mod objects;
 mod outputs;
 mod records;
 mod results;
 pub(crate) mod server;
 mod sources;
+mod setup;
 mod trust;
 mod visit;
 mod worlds;
@@ -145,6 +147,8 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
         Command::Experiment {
             approaches,
             protocol,
+            lifelong,
+            chart,
             threads,
             literal,
             voting,
@@ -177,6 +181,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
                 outcomes,
                 hand: hand.hand,
                 out,
+                chart,
                 save_kb,
                 save_inferred,
                 summary,
@@ -185,6 +190,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
                 run_id,
                 robots,
                 verbose,
+                lifelong,
             },
             &inputs,
         ),

@@ -100,6 +100,25 @@ pub fn knowledge_bytes(
     graph_bytes(&triples, path, "the knowledge base")
 }
 
+/// A chart of `series` as the file at `path` asks: PNG for .png (1200 × 750), else SVG.
+pub fn chart_bytes(
+    path: &Path,
+    title: &str,
+    axis: &afford::report::XAxis,
+    series: &[afford::report::Series],
+) -> Result<Vec<u8>, Error> {
+    if path.extension().and_then(|e| e.to_str()) == Some("png") {
+        return afford::report::plot_png_with(title, axis, series, 1200, 750).map_err(|e| {
+            afford::error::EngineError::Chart {
+                figure: path.display().to_string(),
+                message: e.to_string(),
+            }
+            .into()
+        });
+    }
+    Ok(afford::report::plot_svg_with(title, axis, series).into_bytes())
+}
+
 /// Write a command's outputs: the files all or nothing, then devices and FIFOs in place, then
 /// standard output; each file and device named once written.
 pub fn write_outputs(files: &[(&Path, Vec<u8>)]) -> Result<(), Error> {
