@@ -12,7 +12,9 @@
 //!
 //! The hull is Qhull's (the `qhull` crate, its C source vendored): parry3d's hulls are 3-D only,
 //! and Qhull is what GraspIt! builds its wrench spaces with; a linear program would give epsilon
-//! but not the volume. The quality is measured and never fed back into an episode.
+//! but not the volume. The volume is summed over the hull's simplicial facets (the cone from the
+//! centroid to each), and a full-rank set that Qhull cannot hull is an error, never a zero
+//! quality. The quality is measured and never fed back into an episode.
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -107,36 +109,69 @@ pub fn grasp_quality(contacts: &[Contact], length: f64) -> Result<GraspQuality, 
 
 /// Epsilon and volume of the convex hull of `points` (6-D wrenches).
 pub fn wrench_space_quality(points: &[[f64; 6]]) -> Result<GraspQuality, QualityError> {
+    if let Some(bad) = points.iter().find(|w| w.iter().any(|x| !x.is_finite())) {
+        return Err(QualityError::BadInput(format!("a wrench {bad:?} is not finite")));
+    }
     if points.len() < 7 || rank(points) < 6 {
         return Ok(GraspQuality::default());
     }
-    let hull_error = |e: &dyn std::fmt::Display| QualityError::Hull {
-        points: points.len(),
-        message: e.to_string(),
-    };
     // "QJ" joggles the input by a few ulps so every facet is a simplex: the contacts of a pad
     // on a cylinder lie almost on a line, and unjoggled Qhull stops on such nearly flat sets
     // (a topology error, QH6271); the joggle draws from reentrant Qhull's own generator at its
-    // fixed default seed, so results repeat. "FA" has Qhull total the hull's volume (qh_getarea) when it
-    // prepares its output.
-    let builder = qhull::Qh::builder()
-        .qhull_args(["QJ", "FA"])
-        .map_err(|e| hull_error(&e))?;
-    let qh = builder
+    // fixed default seed, so results repeat.
+    hull_quality(points, &["QJ"])
+}
+
+/// Epsilon and volume of the hull Qhull builds of a full-rank wrench set with `options`. A hull
+/// of full rank has an interior: a Qhull failure, a hull without facets, a facet that is no
+/// simplex (the joggle makes every one a simplex) or a volume that is not positive is an error,
+/// never a zero quality.
+fn hull_quality(points: &[[f64; 6]], options: &[&str]) -> Result<GraspQuality, QualityError> {
+    let hull_error = |message: String| QualityError::Hull {
+        points: points.len(),
+        message,
+    };
+    let qh = qhull::Qh::builder()
+        .qhull_args(options.iter().copied())
+        .map_err(|e| hull_error(e.to_string()))?
         .build_from_iter(points.iter().map(|w| w.iter().copied()))
-        .map_err(|e| hull_error(&e))?;
-    // Qhull's hyperplanes: normal · x + offset = 0, negative inside, so the origin lies
-    // -offset inside each facet.
-    let epsilon = qh
-        .facets()
-        .map(|facet| -facet.offset())
-        .fold(f64::INFINITY, f64::min)
-        .max(0.0);
-    // SAFETY: the pointer is valid while `qh` lives, and `totvol` is a plain number Qhull
-    // wrote in qh_prepare_output (the crate exposes no accessor for it).
-    let volume = unsafe { (*qhull::Qh::raw_ptr(&qh)).totvol };
+        .map_err(|e| hull_error(e.to_string()))?;
+    // The centroid lies inside a full-rank hull: the hull is the union of the cones from it
+    // to each simplicial facet, whose volumes are |det(v₁ - c, ..., v₆ - c)| / 6!.
+    let mut centroid = [0.0; 6];
+    for w in points {
+        for (c, x) in centroid.iter_mut().zip(w) {
+            *c += x / points.len() as f64;
+        }
+    }
+    let (mut epsilon, mut volume, mut facets) = (f64::INFINITY, 0.0, 0usize);
+    for facet in qh.facets() {
+        facets += 1;
+        // Qhull's hyperplanes: normal · x + offset = 0, negative inside, so the origin lies
+        // -offset inside each facet.
+        epsilon = epsilon.min(-facet.offset());
+        let corners: Vec<&[f64]> = facet
+            .vertices()
+            .map(|set| set.iter().filter_map(|v| v.point()).collect())
+            .unwrap_or_default();
+        if corners.len() != 6 {
+            return Err(hull_error(format!(
+                "facet {} has {} vertices, expected a simplex of 6",
+                facet.id(),
+                corners.len()
+            )));
+        }
+        let edges = DMatrix::from_fn(6, 6, |row, col| corners[col][row] - centroid[row]);
+        volume += edges.determinant().abs() / 720.0;
+    }
+    if facets == 0 || !epsilon.is_finite() || !(volume.is_finite() && volume > 0.0) {
+        return Err(hull_error(format!(
+            "a hull of {facets} facets, epsilon {epsilon}, volume {volume}: a full-rank set has \
+             an interior"
+        )));
+    }
     Ok(GraspQuality {
-        epsilon: if epsilon.is_finite() { epsilon } else { 0.0 },
+        epsilon: epsilon.max(0.0),
         volume,
     })
 }
@@ -357,6 +392,37 @@ mod tests {
             })
             .collect();
         assert!(grasp_quality(&grippy, 3f64.sqrt()).unwrap().epsilon > q.epsilon);
+    }
+
+    /// Qhull runs that fail on a full-rank set: an option error, an input error and a topology
+    /// error (angle post-merging, "A0", merges until only 7 facets remain).
+    const REFUSED: &[&[&str]] = &[&["QJ", "Qbogus"], &["QJ", "QV100"], &["QJ", "A0"]];
+
+    #[test]
+    fn a_hull_qhull_refuses_is_an_error_not_a_zero() {
+        // The cross-polytope is full rank; Qhull refusing it (here an option it rejects) must
+        // surface as an error, not as epsilon 0.
+        let mut points = Vec::new();
+        for i in 0..6 {
+            for sign in [1.0, -1.0] {
+                let mut w = [0.0; 6];
+                w[i] = sign;
+                points.push(w);
+            }
+        }
+        for options in REFUSED {
+            let refused = hull_quality(&points, options);
+            assert!(
+                matches!(refused, Err(QualityError::Hull { points: 12, .. })),
+                "{options:?}: {refused:?}"
+            );
+        }
+        let mut nan = points.clone();
+        nan[0][0] = f64::NAN;
+        assert!(matches!(
+            wrench_space_quality(&nan),
+            Err(QualityError::BadInput(_))
+        ));
     }
 
     #[test]
