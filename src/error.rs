@@ -156,6 +156,8 @@ pub enum Setting {
     Episodes,
     /// The start time of a run, from the environment (reproducible builds' convention).
     SourceDateEpoch,
+    /// The seed of a run's random draws.
+    Seed,
 }
 
 impl Setting {
@@ -165,6 +167,7 @@ impl Setting {
             Setting::NoiseLevel => "noise level",
             Setting::Episodes => "episodes per grasp",
             Setting::SourceDateEpoch => "SOURCE_DATE_EPOCH",
+            Setting::Seed => "seed",
         }
     }
 }

@@ -95,6 +95,7 @@ fn flag(setting: Setting) -> &'static str {
         Setting::NoiseLevel => "--noise",
         Setting::Episodes => "--episodes",
         Setting::SourceDateEpoch => "SOURCE_DATE_EPOCH",
+        Setting::Seed => "--seed",
     }
 }
 

@@ -23,23 +23,25 @@ pub struct VerifyArgs {
     #[arg(value_name = "KB")]
     pub kb: PathBuf,
     /// Noisy episodes per claim and catalogue object (at --noise 0 the world is deterministic
-    /// and one episode is run).
-    #[arg(long, value_name = "K", default_value_t = 8)]
+    /// and one episode is run); the default lets 0 successes in K refute a claim in a report of
+    /// up to 204 rows.
+    #[arg(long, value_name = "K", default_value_t = verify::DEFAULT_EPISODES)]
     pub episodes: usize,
     /// Noise level 0-3 of the re-test (0: the nominal world).
     #[arg(long, value_name = "L", default_value = "0")]
     pub noise: String,
-    /// Seed of the noisy episodes.
-    #[arg(long, value_name = "S", default_value_t = 1)]
-    pub seed: u64,
+    /// Seed of the noisy episodes; refused when the knowledge base learned with it (default: a
+    /// seed it does not record, from 1000003).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
     /// Write the report to this file, TSV or JSON by its extension (repeatable).
     #[arg(long = "output", short = 'o', value_name = "FILE.tsv|FILE.json")]
     pub output: Vec<PathBuf>,
     /// The report's form on standard output (when no --output is given).
     #[arg(long, value_enum, default_value_t = ReportFormat::Tsv)]
     pub format: ReportFormat,
-    /// Exit 1 when a row is at this level or worse: error (a refuted claim), warn (also weak or
-    /// untested claims) or none.
+    /// Exit 1 when a row is at this level or worse: error (a refuted claim), warn (also weak,
+    /// undecided, marginal or untested claims) or none.
     #[arg(long = "fail-on", value_enum, default_value_t = FailOn::Error)]
     pub fail_on: FailOn,
     #[command(flatten)]
@@ -95,6 +97,8 @@ pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
         ..EpisodeConfig::default()
     };
     let claims = verify::claims(&session.store, &session.queries)?;
+    let provenance = verify::provenance(&session.store, &session.queries)?;
+    let seed = verify::choose_seed(args.seed, &provenance, noise)?;
     let report = verify::verify(
         claims,
         &session.catalogue,
@@ -102,8 +106,9 @@ pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
         VerifyOptions {
             noise,
             episodes: args.episodes,
-            seed: args.seed,
+            seed,
         },
+        provenance,
     )?;
     let render = |format: ReportFormat| match format {
         ReportFormat::Tsv => report.to_tsv(),
@@ -120,14 +125,15 @@ pub fn verify(args: &VerifyArgs) -> Result<(), Error> {
     }
     let (errors, warnings, infos) = report.counts();
     eprintln!(
-        "afford: verified {} claims of {} on {} objects with hand {}: ERROR {errors}, WARN {warnings}, INFO {infos} (noise {noise}, {} episodes each, seed {}; {:.1} s)",
+        "afford: verified {} claims of {} on {} objects with hand {}: ERROR {errors}, WARN {warnings}, INFO {infos} (noise {noise}, {} episodes each, seed {seed}, the knowledge base {}; {:.1} s)\nafford: {}",
         report.claims.len(),
         args.kb.display(),
         session.catalogue.objects.len(),
         hand.id,
         if noise == 0 { 1 } else { args.episodes },
-        args.seed,
-        started.elapsed().as_secs_f64()
+        report.provenance.describe(),
+        started.elapsed().as_secs_f64(),
+        report.test_statement()
     );
     gate("verify", args.fail_on, report.worst())
 }

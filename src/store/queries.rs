@@ -32,6 +32,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "disagree/generalisations_contradicted.rq",
     "evidence/claims.rq",
     "evidence/evidence.rq",
+    "evidence/provenance.rq",
     "policy/ontology_evidence.rq",
     "policy/diagnosis.rq",
     "voting/votes.rq",
