@@ -3,7 +3,7 @@
 //! `oxigraph` on PATH each test prints why and passes, unless AFFORD_REQUIRE_OXIGRAPH is set
 //! (.ci/run installs it and sets it, so that in CI they run).
 
-use super::util::{Outputs, afford, curve_rows};
+use super::util::{CHILD_TIMEOUT, Outputs, afford, curve_rows, wait_within};
 use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -17,12 +17,13 @@ struct Server {
 }
 
 fn oxigraph_found() -> bool {
+    // Bounded like every child of a test; a missing program is "not found", not a failure.
     let found = Command::new("oxigraph")
         .arg("--version")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
+        .spawn()
+        .is_ok_and(|child| wait_within(child, CHILD_TIMEOUT).status.success());
     if !found {
         assert!(
             std::env::var_os("AFFORD_REQUIRE_OXIGRAPH").is_none(),
@@ -289,7 +290,7 @@ fn four_concurrent_processes_lose_no_attempt() {
         .collect();
     let mut reported = 0;
     for (out, child) in children {
-        let output = child.wait_with_output().unwrap();
+        let output = wait_within(child, CHILD_TIMEOUT);
         assert!(
             output.status.success(),
             "{}",
@@ -331,7 +332,10 @@ fn a_server_killed_mid_run_stops_the_run_and_leaves_whole_attempts() {
         std::thread::sleep(Duration::from_millis(100));
     }
     server.kill();
-    let output = child.wait_with_output().unwrap();
+    // With its server gone the run must stop within its retries (3 tries, 0.2 s and 0.4 s
+    // apart, a refused connection failing at once); one that swallowed publish errors would run
+    // its 100,000 trials, and fails here instead of stalling CI.
+    let output = wait_within(child, Duration::from_secs(120));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(

@@ -5,7 +5,8 @@ use crate::util::{afford, root};
 use std::process::Command;
 
 fn save_kb(path: &std::path::Path) {
-    let output = Command::new(env!("CARGO_BIN_EXE_afford"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_afford"));
+    command
         .args([
             "experiment",
             "--approach",
@@ -18,9 +19,8 @@ fn save_kb(path: &std::path::Path) {
         .arg("--save-kb")
         .arg(path)
         .env("SOURCE_DATE_EPOCH", "1781172000")
-        .current_dir(root())
-        .output()
-        .unwrap();
+        .current_dir(root());
+    let output = crate::util::output_within(&mut command, crate::util::CHILD_TIMEOUT);
     assert!(
         output.status.success(),
         "{}",

@@ -80,7 +80,6 @@ fn explain_offers_only_the_approaches_it_explains() {
 
 #[test]
 fn shipped_queries_run_from_any_folder_and_from_standard_input() {
-    use std::io::Write;
     let dir = tempfile::tempdir().unwrap();
     let listed = afford(&["query", "--list"]);
     let first = listed
@@ -92,20 +91,13 @@ fn shipped_queries_run_from_any_folder_and_from_standard_input() {
         .to_owned();
     let run = crate::util::afford_in(dir.path(), &["query", &first]);
     assert_eq!(run.status, 0, "{first}: {}", run.stderr);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_afford"))
-        .args(["query", "-", "--format", "csv"])
-        .current_dir(dir.path())
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"SELECT (COUNT(*) AS ?n) WHERE { ?s a ?o }")
-        .unwrap();
-    let output = child.wait_with_output().unwrap();
+    let output = crate::util::output_with_input(
+        std::process::Command::new(env!("CARGO_BIN_EXE_afford"))
+            .args(["query", "-", "--format", "csv"])
+            .current_dir(dir.path()),
+        Some(b"SELECT (COUNT(*) AS ?n) WHERE { ?s a ?o }"),
+        crate::util::CHILD_TIMEOUT,
+    );
     assert!(output.status.success());
     assert!(String::from_utf8_lossy(&output.stdout).starts_with("n\r\n"));
 }

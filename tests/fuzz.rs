@@ -214,11 +214,12 @@ fn fuzz_script_fails_when_it_cannot_fuzz() {
         .find(|p| Path::new(p).exists())
         .expect("dirname");
     std::os::unix::fs::symlink(dirname, bin.path().join("dirname")).unwrap();
-    let output = std::process::Command::new("/bin/sh")
-        .arg(root().join("fuzz/run.sh"))
-        .env("PATH", bin.path())
-        .output()
-        .unwrap();
+    let output = crate::util::output_within(
+        std::process::Command::new("/bin/sh")
+            .arg(root().join("fuzz/run.sh"))
+            .env("PATH", bin.path()),
+        crate::util::CHILD_TIMEOUT,
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert_eq!(

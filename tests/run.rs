@@ -262,12 +262,13 @@ fn dataset_csv_is_the_same_on_one_and_two_threads() {
     let mut outputs = Vec::new();
     for threads in ["1", "2"] {
         let csv = dir.path().join(format!("dataset-{threads}.csv"));
-        let output = std::process::Command::new(env!("CARGO_BIN_EXE_afford"))
-            .args(["dataset", "--out", csv.to_str().unwrap()])
-            .current_dir(crate::util::root())
-            .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap();
+        let output = crate::util::output_within(
+            std::process::Command::new(env!("CARGO_BIN_EXE_afford"))
+                .args(["dataset", "--out", csv.to_str().unwrap()])
+                .current_dir(crate::util::root())
+                .env("RAYON_NUM_THREADS", threads),
+            crate::util::CHILD_TIMEOUT,
+        );
         assert!(output.status.success());
         outputs.push(std::fs::read(&csv).unwrap());
     }

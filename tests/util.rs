@@ -2,7 +2,7 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -31,23 +31,56 @@ pub const CHILD_TIMEOUT: Duration = Duration::from_secs(600);
 /// Run a command to its end with its output captured, killing it and failing the test if it runs
 /// longer than `limit`.
 pub fn output_within(command: &mut Command, limit: Duration) -> Output {
+    output_with_input(command, None, limit)
+}
+
+/// [`output_within`], with `input` written to the command's standard input (closed after it).
+pub fn output_with_input(command: &mut Command, input: Option<&[u8]>, limit: Duration) -> Output {
     let mut child = command
-        .stdin(Stdio::null())
+        .stdin(if input.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("the command starts");
+    if let (Some(input), Some(mut stdin)) = (input, child.stdin.take()) {
+        use std::io::Write;
+        let input = input.to_vec();
+        // Its own thread: a child that does not read cannot block the test past its limit.
+        thread::spawn(move || stdin.write_all(&input));
+    }
+    wait_within(child, limit)
+}
+
+/// Wait for a started child (its stdout and stderr piped or not) to end, killing it and failing
+/// the test if it runs longer than `limit` from now.
+pub fn wait_within(mut child: Child, limit: Duration) -> Output {
     // Read both pipes on their own threads, so a child that fills one never blocks on it.
-    let mut stdout = child.stdout.take().expect("piped stdout");
-    let mut stderr = child.stderr.take().expect("piped stderr");
-    let out = thread::spawn(move || {
-        let mut bytes = Vec::new();
-        stdout.read_to_end(&mut bytes).map(|_| bytes)
-    });
-    let err = thread::spawn(move || {
-        let mut bytes = Vec::new();
-        stderr.read_to_end(&mut bytes).map(|_| bytes)
-    });
+    let read = |pipe: Option<Box<dyn Read + Send>>| {
+        thread::spawn(move || {
+            let mut bytes = Vec::new();
+            if let Some(mut pipe) = pipe {
+                pipe.read_to_end(&mut bytes).map(|_| bytes)
+            } else {
+                Ok(bytes)
+            }
+        })
+    };
+    let out = read(
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let err = read(
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
     let started = Instant::now();
     let status = loop {
         if let Some(status) = child.try_wait().expect("the child can be waited on") {
@@ -56,7 +89,7 @@ pub fn output_within(command: &mut Command, limit: Duration) -> Output {
         if started.elapsed() > limit {
             let _ = child.kill();
             let _ = child.wait();
-            panic!("{command:?} ran longer than {limit:?} and was killed");
+            panic!("a child process ran longer than {limit:?} and was killed");
         }
         thread::sleep(Duration::from_millis(20));
     };
@@ -65,6 +98,67 @@ pub fn output_within(command: &mut Command, limit: Duration) -> Output {
         stdout: out.join().unwrap().expect("stdout is read"),
         stderr: err.join().unwrap().expect("stderr is read"),
     }
+}
+
+#[test]
+#[should_panic(expected = "ran longer than 200ms and was killed")]
+fn a_child_past_its_limit_is_killed_and_fails_the_test() {
+    output_within(Command::new("sleep").arg("30"), Duration::from_millis(200));
+}
+#[test]
+fn every_child_a_test_starts_is_waited_on_within_a_limit() {
+    // Only this file waits on children (within a limit); elsewhere a wait is allowed only right
+    // after a kill.
+    let unbounded = [".output()", ".wait_with_output()", ".status()"];
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(root().join("tests")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.ends_with(".rs") || name == "util.rs" {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for (index, line) in lines.iter().enumerate() {
+            let after_kill = index > 0 && lines[index - 1].contains(".kill()");
+            if unbounded.iter().any(|call| line.contains(call))
+                || (line.contains(".wait()") && !after_kill)
+            {
+                found.push(format!("tests/{name}:{}: {}", index + 1, line.trim()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "unbounded waits:\n{}", found.join("\n"));
+}
+#[test]
+fn ci_installs_pinned_tools_into_a_venv_on_the_path_either_way() {
+    let script = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    let installs: Vec<&str> = script
+        .lines()
+        .filter(|l| l.contains("pip install"))
+        .collect();
+    assert!(!installs.is_empty());
+    for line in installs {
+        // Every package named is pinned: `name==version` (or a variable holding one).
+        let packages = line
+            .split_whitespace()
+            .skip_while(|w| *w != "install")
+            .skip(1)
+            .filter(|w| !w.starts_with('-'));
+        for package in packages {
+            assert!(package.contains("=="), "{package} is not pinned: {line}");
+        }
+    }
+    // The venv goes on the PATH unconditionally, not only when a tool is missing.
+    let export = script
+        .lines()
+        .find(|l| l.starts_with("export PATH=") && l.contains("venv"))
+        .expect("the venv is put on the PATH at the top level of .ci/run");
+    assert!(!export.starts_with(' '), "{export}");
+    assert!(
+        !script.contains("command -v oxigraph"),
+        "the install must not depend on it"
+    );
 }
 
 /// Run `afford` with arguments, from `dir`.
