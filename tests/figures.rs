@@ -1,7 +1,7 @@
 //! The committed figures (assets/figures) are re-derived: each curve from its trials, its first
 //! trials run again at the committed seed; and what report.md states of them holds.
-//! `afford figures --check assets/figures --trials 1000 --rerun 1000 --all-worlds` re-runs every
-//! trial (too long for CI).
+//! `afford figures --check assets/figures --trials 1000 --rerun 1000` re-runs every trial (too
+//! long for CI, which re-runs the first trial of every curve).
 
 use crate::util::{afford, root};
 use afford::experiment::curve::Curve;
@@ -21,55 +21,122 @@ fn summary(stem: &str) -> Summary {
     Summary::of(&committed(stem))
 }
 
-#[test]
-fn committed_curves_are_their_trials_and_the_first_trials_run_again() {
-    let run = afford(&[
-        "figures", "--check", DIR, "--trials", "1000", "--rerun", "2",
-    ]);
-    assert_eq!(run.status, 0, "{}\n{}", run.stdout, run.stderr);
-    let last = run.stdout.lines().last().unwrap_or_default();
-    let re_derived: usize = last.split(' ').next().unwrap().parse().unwrap();
-    // Every curve the plan makes in the lab's worlds, the hands' and the transfer's.
-    assert!(re_derived >= 40, "{last}");
-    assert!(last.ends_with(", 0 differ"), "{last}");
-}
+/// Every curve the plan makes: the lab's worlds, the hands' and the transfer's.
+const CURVES: usize = 51;
 
 #[test]
-fn a_changed_trial_is_caught() {
-    let work = tempfile::tempdir().unwrap();
-    let stem = "ontology-g_sh_sz_shsz-random-false-false-1000";
-    std::fs::create_dir(work.path().join("trials")).unwrap();
-    for name in [format!("{stem}.csv"), format!("trials/{stem}.txt")] {
-        std::fs::copy(root().join(DIR).join(&name), work.path().join(&name)).unwrap();
-    }
-    let dir = work.path().display().to_string();
-    let same = afford(&[
-        "figures", "--check", &dir, "--trials", "1000", "--rerun", "2",
+fn committed_curves_are_their_trials_and_the_first_trial_of_each_runs_again() {
+    let run = afford(&[
+        "figures", "--check", DIR, "--trials", "1000", "--rerun", "1",
     ]);
-    assert_eq!(same.status, 0, "{}{}", same.stdout, same.stderr);
-    assert!(
-        same.stdout.contains(&format!("same     {stem}")),
+    assert_eq!(run.status, 0, "{}\n{}", run.stdout, run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(
+        lines.last().copied(),
+        Some(format!("{CURVES} curves re-derived, 0 differ").as_str()),
         "{}",
-        same.stdout
+        run.stdout
     );
-    // The first trial's second visit one attempt longer: the curve is no longer its trials'.
-    let path = work.path().join(format!("trials/{stem}.txt"));
+    // Each one run again in its own world, the noisy, other-hand and transfer ones included.
+    let rerun: Vec<&&str> = lines
+        .iter()
+        .filter(|l| l.starts_with("same ") && l.ends_with("; 1 run again"))
+        .collect();
+    assert_eq!(rerun.len(), CURVES, "{}", run.stdout);
+    for world in [
+        "-noise1",
+        "-noise2",
+        "-noise3",
+        "-hand-franka-hand",
+        "-hand-robotiq-2f-85",
+        "-catalogues-lab-ycb",
+    ] {
+        assert!(
+            rerun.iter().any(|l| l.contains(world)),
+            "{world}: {}",
+            run.stdout
+        );
+    }
+}
+
+/// A folder holding the committed CSV and trials of `stems`.
+fn copy_of(stems: &[&str]) -> tempfile::TempDir {
+    let work = tempfile::tempdir().unwrap();
+    std::fs::create_dir(work.path().join("trials")).unwrap();
+    for stem in stems {
+        for name in [format!("{stem}.csv"), format!("trials/{stem}.txt")] {
+            std::fs::copy(root().join(DIR).join(&name), work.path().join(&name)).unwrap();
+        }
+    }
+    work
+}
+
+/// Check the curves `stems` in `dir`, re-running the first trial of each.
+fn check_only(dir: &std::path::Path, stems: &[&str]) -> crate::util::Run {
+    let dir = dir.display().to_string();
+    let mut args = vec![
+        "figures", "--check", &dir, "--trials", "1000", "--rerun", "1",
+    ];
+    for stem in stems {
+        args.extend(["--only", stem]);
+    }
+    afford(&args)
+}
+
+/// Rewrite the trials file of `stem` in `dir` with `change` applied to its first trial.
+fn change_first_trial(dir: &std::path::Path, stem: &str, change: impl Fn(&mut Vec<usize>)) {
+    let path = dir.join(format!("trials/{stem}.txt"));
     let text = std::fs::read_to_string(&path).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
     let mut first: Vec<usize> = lines[1]
         .split(' ')
         .map(|w| w.trim_end_matches('+').parse().unwrap())
         .collect();
-    first[1] += 1;
+    change(&mut first);
     lines[1] = first
         .iter()
         .map(ToString::to_string)
         .collect::<Vec<_>>()
         .join(" ");
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
-    let changed = afford(&[
-        "figures", "--check", &dir, "--trials", "1000", "--rerun", "2",
+}
+
+#[test]
+fn a_changed_missing_or_unreadable_curve_is_caught() {
+    let stem = "ontology-g_sh_sz_shsz-random-false-false-1000";
+    let work = copy_of(&[stem]);
+    let same = check_only(work.path(), &[stem]);
+    assert_eq!(same.status, 0, "{}{}", same.stdout, same.stderr);
+    assert!(
+        same.stdout.contains(&format!("same     {stem}")),
+        "{}",
+        same.stdout
+    );
+    // Every other curve of the plan is missing from this folder: a failure, not "absent".
+    let all = afford(&[
+        "figures",
+        "--check",
+        &work.path().display().to_string(),
+        "--trials",
+        "1000",
+        "--rerun",
+        "1",
+        "--only",
+        stem,
+        "--only",
+        "voting-g-random-false-false-1000",
     ]);
+    assert_eq!(all.status, 1, "{}{}", all.stdout, all.stderr);
+    assert!(
+        all.stdout
+            .contains("MISSING  voting-g-random-false-false-1000: ")
+            && all.stdout.ends_with("1 curves re-derived, 1 differ\n"),
+        "{}",
+        all.stdout
+    );
+    // The first trial's second visit one attempt longer: the curve is no longer its trials'.
+    change_first_trial(work.path(), stem, |first| first[1] += 1);
+    let changed = check_only(work.path(), &[stem]);
     assert_eq!(changed.status, 1, "{}{}", changed.stdout, changed.stderr);
     assert!(
         changed.stdout.contains(&format!(
@@ -78,6 +145,50 @@ fn a_changed_trial_is_caught() {
         "{}",
         changed.stdout
     );
+    // A CSV that cannot be read (not UTF-8) fails.
+    std::fs::write(work.path().join(format!("{stem}.csv")), [0xff, 0xfe, 0x00]).unwrap();
+    let unreadable = check_only(work.path(), &[stem]);
+    assert_eq!(unreadable.status, 1, "{}", unreadable.stdout);
+    assert!(
+        unreadable.stdout.contains(&format!("MISSING  {stem}: ")),
+        "{}",
+        unreadable.stdout
+    );
+}
+
+#[test]
+fn a_noisy_or_other_hand_trial_changed_with_its_curve_fails_the_rerun() {
+    // Trial 0 changed in the trials file and the CSV alike, so the curve check passes and only
+    // running the trial again in its world (the noisy bank simulated, the other hand) sees it.
+    let stems = [
+        "ontology-g_sh_sz_shsz-random-false-false-1000-noise1",
+        "voting-g_sh_sz_shsz-random-false-false-1000-hand-franka-hand",
+    ];
+    let work = copy_of(&stems);
+    for stem in stems {
+        change_first_trial(work.path(), stem, |first| first[0] += 1);
+        let path = work.path().join(format!("trials/{stem}.txt"));
+        let records = trials::parse(
+            &path.display().to_string(),
+            &std::fs::read_to_string(&path).unwrap(),
+        )
+        .unwrap();
+        std::fs::write(
+            work.path().join(format!("{stem}.csv")),
+            Curve::from_trials(&records, 64).to_csv(),
+        )
+        .unwrap();
+    }
+    let run = check_only(work.path(), &stems);
+    assert_eq!(run.status, 1, "{}{}", run.stdout, run.stderr);
+    for stem in stems {
+        assert!(
+            run.stdout
+                .contains(&format!("DIFFERS  {stem}: trial 0 re-run: attempts [")),
+            "{}",
+            run.stdout
+        );
+    }
 }
 
 #[test]

@@ -253,16 +253,18 @@ pub enum Command {
         /// Also run the paper's approaches and the hybrid on this outcome table.
         #[arg(long, value_name = "FILE.csv")]
         outcomes: Option<PathBuf>,
-        /// Instead of writing figures, check those committed in DIR: each curve is the one its
-        /// trials file gives, and its first trials (--rerun) run again give the same attempts.
+        /// Instead of writing figures, check those committed in DIR: each curve of the plan has
+        /// a CSV, is the one its trials file gives, and its first trials (--rerun) run again in
+        /// its world (every hand, noise level and transfer) give the same attempts.
         #[arg(long, value_name = "DIR")]
         check: Option<PathBuf>,
-        /// With --check: the trials of each curve run again (the full count re-derives all).
-        #[arg(long, value_name = "N", default_value_t = 20)]
+        /// With --check: the trials of each curve run again (at least 1; the full count
+        /// re-derives all).
+        #[arg(long, value_name = "N", default_value_t = 20, value_parser = at_least_one)]
         rerun: usize,
-        /// With --check: run again the curves of noisy worlds too (their worlds are simulated).
-        #[arg(long)]
-        all_worlds: bool,
+        /// With --check: only the curve of this file stem (repeatable; default every curve).
+        #[arg(long, value_name = "STEM")]
+        only: Vec<String>,
         #[command(flatten)]
         objects: ObjectsArgs,
         #[command(flatten)]

@@ -60,7 +60,7 @@ fn progress_bar(length: usize, what: &str) -> ProgressBar {
     bar
 }
 
-/// Print each curve's check; fail (exit 1) when one differs or none was checked.
+/// Print each curve's check; fail (exit 1) when one differs or is missing, or none was checked.
 fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> {
     use afford::figures::Verdict;
     let mut out = String::new();
@@ -78,7 +78,10 @@ fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> 
                 differ += 1;
                 format!("DIFFERS  {}: {how}\n", check.stem)
             }
-            Verdict::NotCommitted => format!("absent   {}\n", check.stem),
+            Verdict::Missing(why) => {
+                differ += 1;
+                format!("MISSING  {}: {why}\n", check.stem)
+            }
         };
     }
     out += &format!("{same} curves re-derived, {differ} differ\n");

@@ -209,7 +209,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             outcomes,
             check,
             rerun,
-            all_worlds,
+            only,
             objects,
             hand,
             inputs,
@@ -219,7 +219,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                     dir,
                     afford::figures::Rerun {
                         trials: rerun,
-                        nominal_only: !all_worlds,
+                        only: only.clone(),
                     },
                 ),
                 None => commands::FiguresTarget::Write(&out_dir),

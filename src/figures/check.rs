@@ -1,12 +1,14 @@
 //! `afford figures --check DIR`: committed figures re-derived. Each curve CSV in DIR must be the
 //! curve its trials file (`trials/<curve>.txt`) gives, and the first trials of each curve, run
-//! again at the committed seed, must give the same attempts as the trials file's first lines.
-//! A CI can afford a few trials per curve; the full count re-derives every trial.
+//! again at the committed seed in its own world (every hand, noise level and transfer: a noisy
+//! world's bank is simulated again), must give the same attempts as the trials file's first
+//! lines. A curve of the plan without a readable CSV fails, as does a re-run that gives fewer
+//! trials than asked. A CI can afford one trial per curve; the full count re-derives every trial.
 
 use super::{Context, CurveSpec, Figure, Settings, WorldKey, trials_path};
 use crate::error::Error;
 use crate::experiment::curve::Curve;
-use crate::experiment::{self, Visits};
+use crate::experiment::{self, TrialRecord, Visits};
 use crate::session::Session;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -23,8 +25,15 @@ pub enum Verdict {
     },
     /// It differs: how.
     Differs(String),
-    /// No CSV of this curve in the folder.
-    NotCommitted,
+    /// The plan makes this curve and the folder has no readable CSV of it: why.
+    Missing(String),
+}
+
+impl Verdict {
+    /// Whether the check passed.
+    pub fn passed(&self) -> bool {
+        matches!(self, Verdict::Same { .. })
+    }
 }
 
 /// One curve's check.
@@ -60,12 +69,12 @@ fn curves(context: &Context<'_>, plan: &[Figure]) -> Vec<CurveSpec> {
 }
 
 /// How much of the committed figures to run again.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Rerun {
-    /// The first trials of each curve run again.
+    /// The first trials of each curve run again (at least one is).
     pub trials: usize,
-    /// Only the nominal world's curves (noisy worlds are costly to simulate).
-    pub nominal_only: bool,
+    /// Only the curves of these file stems (every curve of the plan when empty).
+    pub only: Vec<String>,
 }
 
 /// Check the curves of `plan` committed in `dir`, running the first trials of each again.
@@ -87,18 +96,33 @@ pub fn check(
         out_dir: dir,
         progress,
     };
+    let specs = curves(&context, plan);
     let mut checks = Vec::new();
-    for spec in curves(&context, plan) {
-        let stem = spec.file_stem();
-        let csv_path = dir.join(format!("{stem}.csv"));
-        let Ok(committed) = std::fs::read_to_string(&csv_path) else {
+    for stem in &rerun.only {
+        if !specs.iter().any(|spec| spec.file_stem() == *stem) {
             checks.push(CurveCheck {
-                stem,
-                verdict: Verdict::NotCommitted,
+                stem: stem.clone(),
+                verdict: Verdict::Missing("no curve of the plan has this name".to_owned()),
             });
+        }
+    }
+    for spec in specs {
+        let stem = spec.file_stem();
+        if !rerun.only.is_empty() && !rerun.only.contains(&stem) {
             continue;
+        }
+        let csv_path = dir.join(format!("{stem}.csv"));
+        let committed = match std::fs::read_to_string(&csv_path) {
+            Ok(text) => text,
+            Err(error) => {
+                checks.push(CurveCheck {
+                    stem,
+                    verdict: Verdict::Missing(format!("{}: {error}", csv_path.display())),
+                });
+                continue;
+            }
         };
-        let verdict = check_one(&context, &spec, &committed, dir, rerun, &mut worlds)?;
+        let verdict = check_one(&context, &spec, &committed, dir, &rerun, &mut worlds)?;
         checks.push(CurveCheck { stem, verdict });
     }
     Ok(checks)
@@ -109,15 +133,13 @@ fn check_one(
     spec: &CurveSpec,
     committed: &str,
     dir: &Path,
-    rerun: Rerun,
+    rerun: &Rerun,
     worlds: &mut HashMap<WorldKey, Visits>,
 ) -> Result<Verdict, Error> {
     let path = trials_path(dir, spec);
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(Verdict::Differs(format!(
-            "no trials file {}",
-            path.display()
-        )));
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(error) => return Ok(Verdict::Missing(format!("{}: {error}", path.display()))),
     };
     let records = match experiment::trials::parse(&path.display().to_string(), &text) {
         Ok(records) => records,
@@ -136,24 +158,66 @@ fn check_one(
             "the committed curve is not the one its trials give".to_owned(),
         ));
     }
-    let count = if rerun.nominal_only && spec.world != WorldKey::NOMINAL {
-        0
-    } else {
-        rerun.trials.min(spec.trials)
-    };
-    if count > 0 {
-        let result = context.experiment(spec, count, worlds)?;
-        for (index, (again, kept)) in result.trials.iter().zip(&records).enumerate() {
-            if again.attempts != kept.attempts || again.capped != kept.capped {
-                return Ok(Verdict::Differs(format!(
-                    "trial {index} re-run: attempts {:?}, committed {:?}",
-                    again.attempts, kept.attempts
-                )));
-            }
-        }
+    let count = rerun.trials.clamp(1, spec.trials);
+    let result = context.experiment(spec, count, worlds)?;
+    if let Some(how) = rerun_differs(&result.trials, &records, count) {
+        return Ok(Verdict::Differs(how));
     }
     Ok(Verdict::Same {
         trials: records.len(),
         rerun: count,
     })
+}
+
+/// How the first `asked` trials run again differ from those kept, if they do: a re-run that
+/// gave fewer trials than asked differs too (it would otherwise compare nothing).
+fn rerun_differs(again: &[TrialRecord], kept: &[TrialRecord], asked: usize) -> Option<String> {
+    if again.len() != asked {
+        return Some(format!(
+            "the re-run gave {} trials, {asked} asked",
+            again.len()
+        ));
+    }
+    again
+        .iter()
+        .zip(kept)
+        .enumerate()
+        .find(|(_, (again, kept))| again.attempts != kept.attempts || again.capped != kept.capped)
+        .map(|(index, (again, kept))| {
+            format!(
+                "trial {index} re-run: attempts {:?}, committed {:?}",
+                again.attempts, kept.attempts
+            )
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(attempts: &[usize]) -> TrialRecord {
+        TrialRecord {
+            order: (0..attempts.len()).collect(),
+            attempts: attempts.to_vec(),
+            capped: vec![false; attempts.len()],
+        }
+    }
+
+    #[test]
+    fn a_rerun_with_fewer_trials_than_asked_or_other_attempts_differs() {
+        let kept = [trial(&[2, 1, 1]), trial(&[1, 3, 1])];
+        assert_eq!(rerun_differs(&kept[..1], &kept, 1), None);
+        assert_eq!(
+            rerun_differs(&[], &kept, 1).as_deref(),
+            Some("the re-run gave 0 trials, 1 asked")
+        );
+        assert_eq!(
+            rerun_differs(&kept[..1], &kept, 2).as_deref(),
+            Some("the re-run gave 1 trials, 2 asked")
+        );
+        assert_eq!(
+            rerun_differs(&[trial(&[2, 1, 1]), trial(&[1, 2, 1])], &kept, 2).as_deref(),
+            Some("trial 1 re-run: attempts [1, 2, 1], committed [1, 3, 1]")
+        );
+    }
 }
