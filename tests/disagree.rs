@@ -34,13 +34,17 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
     );
 
     // disagree: the generalisation of that success to the other bottles fails 8 times in 8 on
-    // each; the axioms named are the types' definitions and the lucky attempt's.
+    // each; the axioms named are the types' definitions and the lucky attempt's, each with the
+    // line of the file that holds it. Each claim once, at the rung the cascade reaches: the
+    // large and medium bottles have no known success, and top/large succeeded on a cylinder and
+    // on a box of their size, so actionSize ∩ actionShape; the types whose own grasp held once
+    // and failed once stop at their known success.
     let kb = data("lucky_success.ttl");
     let run = afford(&["disagree", "--data", &kb, "--format", "tsv"]);
     assert_eq!(run.status, 1, "{}", run.stderr);
     assert!(
-        run.stderr.contains("10 disagreements in ")
-            && run.stderr.contains("ERROR 4, WARN 6, INFO 0"),
+        run.stderr.contains("5 disagreements in ")
+            && run.stderr.contains("ERROR 2, WARN 3, INFO 0"),
         "{}",
         run.stderr
     );
@@ -50,52 +54,72 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
         .skip(1)
         .map(|l| l.split('\t').collect())
         .collect();
-    assert_eq!(rows.len(), 10, "{}", run.stdout);
+    let kinds: Vec<(&str, &str, &str)> = rows.iter().map(|r| (r[0], r[1], r[2])).collect();
+    assert_eq!(
+        kinds,
+        [
+            ("ERROR", "shape and size", "CylinderLarge affords top/large"),
+            (
+                "ERROR",
+                "shape and size",
+                "CylinderMedium affords top/large"
+            ),
+            ("WARN", "type", "BoxLarge affords top/large"),
+            ("WARN", "type", "ComplexLarge affords top/medium"),
+            ("WARN", "type", "ComplexSmall affords top/medium"),
+        ]
+    );
     let large = &rows[0];
     assert_eq!(
-        &large[..11],
+        &large[3..11],
         &[
-            "ERROR",
-            "shape",
-            "CylinderLarge affords top/large",
             &format!("{LEARNED}CylinderLarge"),
             "top/large",
             "8",
             "0",
             "0.000",
             "0.324",
-            "CylinderSmall 1/1",
+            "CylinderSmall 1/1, BoxLarge 1/2",
             "CylinderLarge EquivalentTo ObjectType and (hasShape value cylinder) and (hasSize value large)",
         ]
     );
-    assert_eq!(large[11], kb);
-    assert_eq!(
-        large[12],
-        format!(
-            "CylinderSmall SubClassOf affords some Attempt00001 [{kb}]; Attempt00001 SubClassOf leadsTo value success [{kb}]"
-        )
+    // Each axiom's line is the line of the file that states it.
+    let text = std::fs::read_to_string(&kb).unwrap();
+    let line = |location: &str| -> String {
+        let number: usize = location
+            .strip_prefix(&format!("{kb}:"))
+            .unwrap_or_else(|| panic!("{location}"))
+            .parse()
+            .unwrap();
+        text.lines().nth(number - 1).unwrap().to_owned()
+    };
+    assert!(
+        line(large[11]).contains("owl:equivalentClass"),
+        "{}",
+        large[11]
     );
-    assert_eq!(rows[1][2], "CylinderMedium affords top/large");
-    assert!(rows[1][12].starts_with("CylinderSmall SubClassOf affords some Attempt00001"));
-    // By kind: the generalisations by shape and by size to the bottles (ERROR), and the types
-    // whose own grasp held once and failed once (WARN).
-    let kinds: Vec<(&str, &str, &str)> = rows.iter().map(|r| (r[0], r[1], r[2])).collect();
+    let also: Vec<(&str, &str)> = large[12]
+        .split("; ")
+        .map(|a| a.trim_end_matches(']').split_once(" [").unwrap())
+        .collect();
     assert_eq!(
-        kinds,
-        [
-            ("ERROR", "shape", "CylinderLarge affords top/large"),
-            ("ERROR", "shape", "CylinderMedium affords top/large"),
-            ("ERROR", "size", "CylinderLarge affords top/large"),
-            ("ERROR", "size", "CylinderMedium affords top/large"),
-            ("WARN", "type", "BoxLarge affords top/large"),
-            ("WARN", "type", "ComplexLarge affords top/medium"),
-            ("WARN", "type", "ComplexSmall affords top/medium"),
-            ("WARN", "shape", "BoxLarge affords top/large"),
-            ("WARN", "shape", "ComplexLarge affords top/medium"),
-            ("WARN", "shape", "ComplexSmall affords top/medium"),
-        ]
+        also[0].0,
+        "CylinderSmall SubClassOf affords some Attempt00001"
     );
-    let own = &rows[4];
+    assert!(
+        line(also[0].1).contains("owl:someValuesFrom kb:Attempt00001"),
+        "{also:?}"
+    );
+    assert_eq!(also[1].0, "Attempt00001 SubClassOf leadsTo value success");
+    assert!(
+        line(also[1].1).contains("owl:hasValue g:success"),
+        "{also:?}"
+    );
+    assert_ne!(
+        also[1].1, also[3].1,
+        "two attempts' restrictions are two lines"
+    );
+    let own = &rows[2];
     assert_eq!(
         (own[5], own[6], own[7], own[8]),
         ("2", "1", "0.095", "0.905")
@@ -106,11 +130,12 @@ fn a_claim_physics_refutes_is_reported_by_verify_and_by_disagree_with_its_axioms
     let run = afford(&["disagree", "--data", &kb, "--fail-on", "none"]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(run.stdout.starts_with(
-        "ERROR shape CylinderLarge affords top/large (actionShape: succeeded on a type of the same shape, failed on this size)\n  evidence: 0 of 8 attempts succeeded, 95 % Wilson interval [0.000, 0.324]\n  generalised from: CylinderSmall 1/1\n"
+        "ERROR shape and size CylinderLarge affords top/large (actionSize ∩ actionShape: succeeded on types of the same shape and of the same size, failed on this type)\n  evidence: 0 of 8 attempts succeeded, 95 % Wilson interval [0.000, 0.324]\n  generalised from: CylinderSmall 1/1, BoxLarge 1/2\n"
     ), "{}", run.stdout);
     assert!(
         run.stdout.contains(&format!(
-            "CylinderSmall SubClassOf affords some Attempt00001    in {kb}\n"
+            "CylinderSmall SubClassOf affords some Attempt00001    in {}\n",
+            also[0].1
         )),
         "{}",
         run.stdout
@@ -138,13 +163,13 @@ fn disagreements_are_written_as_json_and_tsv() {
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(run.stdout.is_empty(), "{}", run.stdout);
-    assert_eq!(std::fs::read_to_string(&tsv).unwrap().lines().count(), 11);
+    assert_eq!(std::fs::read_to_string(&tsv).unwrap().lines().count(), 6);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    assert_eq!(json["disagreements"], 10);
-    assert_eq!(json["counts"]["ERROR"], 4);
+    assert_eq!(json["disagreements"], 5);
+    assert_eq!(json["counts"]["ERROR"], 2);
     let first = &json["rows"][0];
-    assert_eq!(first["kind"], "shape");
+    assert_eq!(first["kind"], "shape and size");
     assert_eq!(first["object_type"], format!("{LEARNED}CylinderLarge"));
     assert_eq!(
         (&first["region"], &first["force"]),
@@ -163,17 +188,19 @@ fn disagreements_are_written_as_json_and_tsv() {
         first["axioms"][2]["axiom"],
         "Attempt00001 SubClassOf leadsTo value success"
     );
-    assert_eq!(first["axioms"][2]["in"], kb.as_str());
+    let location = first["axioms"][2]["in"].as_str().unwrap();
+    assert!(location.starts_with(&format!("{kb}:")), "{location}");
 }
 
 #[test]
 fn a_knowledge_base_without_disagreement_gives_an_empty_report_and_exit_0() {
     let kb = data("no_disagreement.ttl");
-    // Every claim holds in physics too.
+    // Every claim holds in physics too; the large bottle's bottom/medium (16 N, 1.084 times its
+    // lift bound) is marginal.
     let run = afford(&["verify", &kb]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     assert!(
-        run.stderr.contains("ERROR 0, WARN 0, INFO 9"),
+        run.stderr.contains("ERROR 0, WARN 1, INFO 8"),
         "{}",
         run.stderr
     );

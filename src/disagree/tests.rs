@@ -29,8 +29,59 @@ fn learned(local: &str) -> String {
     format!("https://w3id.org/afford/learned#{local}")
 }
 
+/// The knowledge base's learned graph as the file `kb.nt` (N-Triples: a triple a line).
+fn file_of(kb: &Kb) -> Document {
+    let bytes = kb
+        .store
+        .serialize(
+            &[crate::store::Graph::Learned],
+            oxigraph::io::RdfFormat::NTriples,
+        )
+        .unwrap();
+    crate::ontology::load::parse_document("kb.nt", None, &bytes).unwrap()
+}
+
 fn report(kb: &Kb) -> Report {
-    disagreements(&kb.store, &kb.queries, &[]).unwrap()
+    disagreements(&kb.store, &kb.queries, &[&file_of(kb)]).unwrap()
+}
+
+#[test]
+fn an_axiom_no_file_holds_is_an_error() {
+    let kb = kb();
+    let error = disagreements(&kb.store, &kb.queries, &[]).unwrap_err();
+    assert!(
+        error.to_string().contains(
+            "the axiom CylinderSmall SubClassOf affords some Attempt00002 is in no file loaded"
+        ),
+        "{error}"
+    );
+}
+
+#[test]
+fn each_axiom_is_named_by_the_line_that_holds_it() {
+    let kb = kb();
+    let file = file_of(&kb);
+    let text = String::from_utf8_lossy(&file.text).into_owned();
+    for d in report(&kb).disagreements {
+        for axiom in &d.axioms {
+            let line: usize = axiom
+                .location
+                .strip_prefix("kb.nt:")
+                .unwrap()
+                .parse()
+                .unwrap();
+            let held = text.lines().nth(line - 1).unwrap();
+            // The line of the axiom's own triple: its subject, or the restriction it points to.
+            assert!(
+                held.contains(axiom.subject.as_str())
+                    || held.contains("someValuesFrom")
+                    || held.contains("hasValue")
+                    || held.contains("equivalentClass"),
+                "{}: {held}",
+                axiom.text
+            );
+        }
+    }
 }
 
 #[test]
@@ -69,7 +120,7 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
             "Attempt00002 SubClassOf leadsTo value success"
         ]
     );
-    assert!(own.axioms.iter().all(|a| a.location == LEARNED_GRAPH));
+    assert!(own.axioms.iter().all(|a| a.location.starts_with("kb.nt:")));
     // The shape-level generalisation one size refutes: the large cylinder's definition first,
     // then the medium cylinder's success it is generalised from.
     let shape = &report.disagreements[1];
@@ -131,7 +182,7 @@ fn levels_follow_the_wilson_interval_of_the_type_evidence() {
     for _ in 0..7 {
         kb.record("cylinder", "small", MIDDLE_SMALL, Outcome::GraspError);
     }
-    let report = super::disagreements(&kb.store, &kb.queries, &[]).unwrap();
+    let report = self::report(&kb);
     let first = &report.disagreements[0];
     assert_eq!((first.kind, first.counts.attempts), (Kind::Type, 10));
     assert_eq!(first.level(), Level::Error);
@@ -167,6 +218,9 @@ fn the_rows_are_what_the_ontology_policy_reads() {
                 let (_, known) = cascade(&evidence, |_| true, false).unwrap();
                 assert!(known.contains(&d.grasp), "{d:?}");
             }
+            Kind::ShapeAndSize => {
+                assert!(evidence.size_and_shape().contains(&d.grasp), "{d:?}")
+            }
             Kind::Shape => assert!(evidence.shape.contains(&d.grasp), "{d:?}"),
             Kind::Size => assert!(evidence.size.contains(&d.grasp), "{d:?}"),
         }
@@ -198,7 +252,7 @@ fn renderings_name_the_claim_evidence_and_axioms() {
     let tsv = report.to_tsv();
     let row: Vec<&str> = tsv.lines().nth(2).unwrap().split('\t').collect();
     assert_eq!(
-        row,
+        row[..11],
         [
             "WARN",
             "shape",
@@ -211,14 +265,19 @@ fn renderings_name_the_claim_evidence_and_axioms() {
             "0.793",
             "CylinderMedium 1/1",
             "CylinderLarge EquivalentTo ObjectType and (hasShape value cylinder) and (hasSize value large)",
-            LEARNED_GRAPH,
-            "CylinderMedium SubClassOf affords some Attempt00004 [the learned graph]; Attempt00004 SubClassOf leadsTo value success [the learned graph]"
         ]
+    );
+    assert!(row[11].starts_with("kb.nt:"), "{}", row[11]);
+    assert!(
+        row[12].starts_with("CylinderMedium SubClassOf affords some Attempt00004 [kb.nt:")
+            && row[12].contains("; Attempt00004 SubClassOf leadsTo value success [kb.nt:"),
+        "{}",
+        row[12]
     );
     let table = report.to_table();
     assert!(
         table.starts_with(
-            "WARN type CylinderSmall affords middle/small (known successful grasp of the type, which also failed on it)\n  evidence: 1 of 3 attempts succeeded, 95 % Wilson interval [0.061, 0.792]\n  axiom:    CylinderSmall SubClassOf affords some Attempt00002    in the learned graph\n"
+            "WARN type CylinderSmall affords middle/small (known successful grasp of the type, which also failed on it)\n  evidence: 1 of 3 attempts succeeded, 95 % Wilson interval [0.061, 0.792]\n  axiom:    CylinderSmall SubClassOf affords some Attempt00002    in kb.nt:"
         ),
         "{table}"
     );
@@ -230,4 +289,40 @@ fn renderings_name_the_claim_evidence_and_axioms() {
         json["rows"][0]["axioms"][1]["subject"],
         learned("Attempt00002")
     );
+}
+
+#[test]
+fn a_type_with_a_known_success_is_never_generalised_to() {
+    use Outcome::*;
+    // The large cylinder lifts at middle/small, so the cascade stops at its known success: the
+    // medium cylinder's bottom/large, which failed on it, is no claim the policy makes for it.
+    let kb = Kb::with(&[
+        ("cylinder", "medium", BOTTOM_LARGE, Success),
+        ("cylinder", "large", MIDDLE_SMALL, Success),
+        ("cylinder", "large", BOTTOM_LARGE, GraspError),
+    ]);
+    assert_eq!(report(&kb).disagreements, []);
+}
+
+#[test]
+fn a_grasp_of_both_sets_is_one_disagreement_at_the_intersection() {
+    use Outcome::*;
+    // bottom/large succeeded on the medium cylinder (same shape) and the large box (same size):
+    // the cascade's first guess for the large cylinder is actionSize ∩ actionShape, once.
+    let kb = Kb::with(&[
+        ("cylinder", "medium", BOTTOM_LARGE, Success),
+        ("box", "large", BOTTOM_LARGE, Success),
+        ("cylinder", "large", BOTTOM_LARGE, GraspError),
+    ]);
+    let report = report(&kb);
+    assert_eq!(report.disagreements.len(), 1, "{report:?}");
+    let found = &report.disagreements[0];
+    assert_eq!(found.kind, Kind::ShapeAndSize);
+    assert_eq!(found.object_type.as_str(), learned("CylinderLarge"));
+    let sources: Vec<&str> = found
+        .sources
+        .iter()
+        .map(|s| local_name(s.object_type.as_str()))
+        .collect();
+    assert_eq!(sources, ["CylinderMedium", "BoxLarge"]);
 }

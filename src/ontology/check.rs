@@ -412,7 +412,7 @@ fn place(documents: &[Document], iri: &str, then: Option<&str>) -> String {
 
 /// True when `line` names the IRI: in full, or its local name after `:`, `#` or `/` and
 /// followed by no character a name may hold.
-fn names(line: &str, iri: &str, local: &str) -> bool {
+pub(crate) fn names(line: &str, iri: &str, local: &str) -> bool {
     if line.contains(iri) {
         return true;
     }
