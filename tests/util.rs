@@ -130,12 +130,15 @@ fn every_child_a_test_starts_is_waited_on_within_a_limit() {
     }
     assert!(found.is_empty(), "unbounded waits:\n{}", found.join("\n"));
 }
+
 #[test]
 fn ci_installs_pinned_tools_into_a_venv_on_the_path_either_way() {
     let script = std::fs::read_to_string(root().join(".ci/run")).unwrap();
     let installs: Vec<&str> = script
         .lines()
-        .filter(|l| l.contains("pip install"))
+        .filter(|l| {
+            (l.contains("pip install") || l.contains("pip\" install")) && !l.contains("apt-get")
+        })
         .collect();
     assert!(!installs.is_empty());
     for line in installs {

@@ -110,7 +110,9 @@ pub fn grasp_quality(contacts: &[Contact], length: f64) -> Result<GraspQuality, 
 /// Epsilon and volume of the convex hull of `points` (6-D wrenches).
 pub fn wrench_space_quality(points: &[[f64; 6]]) -> Result<GraspQuality, QualityError> {
     if let Some(bad) = points.iter().find(|w| w.iter().any(|x| !x.is_finite())) {
-        return Err(QualityError::BadInput(format!("a wrench {bad:?} is not finite")));
+        return Err(QualityError::BadInput(format!(
+            "a wrench {bad:?} is not finite"
+        )));
     }
     if points.len() < 7 || rank(points) < 6 {
         return Ok(GraspQuality::default());
