@@ -253,7 +253,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
             outcomes,
             check,
             rerun,
-            all_worlds,
+            only,
             objects,
             hand,
             inputs,
@@ -263,7 +263,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
                     dir,
                     afford::figures::Rerun {
                         trials: rerun,
-                        nominal_only: !all_worlds,
+                        only: only.clone(),
                     },
                 ),
                 None => commands::FiguresTarget::Write(&out_dir),

@@ -33,6 +33,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "evidence/claims.rq",
     "evidence/evidence.rq",
     "evidence/lifetime.rq",
+    "evidence/provenance.rq",
     "policy/ontology_evidence.rq",
     "policy/diagnosis.rq",
     "voting/votes.rq",
