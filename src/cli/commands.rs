@@ -4,8 +4,8 @@ use super::args::{
     ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
 };
 use super::outputs::{
-    chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout, knowledge_bytes,
-    write_outputs,
+    chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
+    knowledge_bytes, write_outputs,
 };
 use super::results::{Summary, Transfer, curves_json, summaries_json};
 use super::setup::{

@@ -32,8 +32,9 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     if args.summary.is_some() {
         return Err(CliError::WithoutEffect {
             flag: "--summary with --protocol lifelong".to_owned(),
-            reason: "expected the paper's protocol: a lifetime's windows are in --out and --format json"
-                .to_owned(),
+            reason:
+                "expected the paper's protocol: a lifetime's windows are in --out and --format json"
+                    .to_owned(),
         });
     }
     let ExperimentFiles {
