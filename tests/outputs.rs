@@ -51,8 +51,8 @@ fn a_symlink_given_as_an_output_has_its_target_written() {
 fn a_fifo_is_written_in_place_to_its_reader() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("curve.csv");
-    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
-    assert!(made.success());
+    let made = output_within(Command::new("mkfifo").arg(&fifo), CHILD_TIMEOUT);
+    assert!(made.status.success());
     // The reader, bounded by a timeout like every child of a test.
     let reader = {
         let fifo = fifo.clone();
@@ -75,11 +75,10 @@ fn a_fifo_is_written_in_place_to_its_reader() {
 /// whose writes fail for want of space), where the machine lets us make one.
 fn device(dir: &Path, name: &str, minor: &str) -> Option<std::path::PathBuf> {
     let node = dir.join(name);
-    let made = Command::new("mknod")
-        .arg(&node)
-        .args(["c", "1", minor])
-        .output()
-        .ok()?;
+    let made = output_within(
+        Command::new("mknod").arg(&node).args(["c", "1", minor]),
+        CHILD_TIMEOUT,
+    );
     if !made.status.success() || !node.exists() {
         eprintln!(
             "SKIP: mknod is not permitted here ({})",
@@ -272,11 +271,11 @@ fn a_killed_figures_run_leaves_nothing() {
             .unwrap();
         // Once its staging folder exists, the run is under way.
         let staged = wait_for_entry(dir.path(), ".tmp.figures", Duration::from_secs(300));
-        let killed = Command::new("kill")
-            .args([&format!("-{signal}"), &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(killed.success());
+        let killed = output_within(
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]),
+            CHILD_TIMEOUT,
+        );
+        assert!(killed.status.success());
         let started = Instant::now();
         let status = loop {
             if let Some(status) = child.try_wait().unwrap() {

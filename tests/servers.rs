@@ -49,12 +49,14 @@ pub struct Server {
 }
 
 fn installed(program: &str, version_flag: &str) -> bool {
+    // Bounded like every child of a test; a program that cannot be started is not installed.
     Command::new(program)
         .arg(version_flag)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
-        .status()
+        .spawn()
+        .map(|child| super::util::wait_within(child, CHILD_TIMEOUT))
         .is_ok()
 }
 

@@ -116,7 +116,7 @@ fn a_missing_flag_is_named() {
         &[],
     );
     assert_bad_input(
-        &afford(&["figures", "--all-worlds"]),
+        &afford(&["figures", "--only", "ontology"]),
         &["afford: the following required arguments were not provided: --check <DIR>"],
         &[],
     );
@@ -436,7 +436,7 @@ fn man_writes_a_page_for_every_subcommand_the_top_page_names() {
         printed.stdout,
         std::fs::read_to_string(dir.path().join("man/afford-experiment.1")).unwrap()
     );
-    assert!(Path::new(&dir.path().join("man/afford-help.1")).exists() == false);
+    assert!(!Path::new(&dir.path().join("man/afford-help.1")).exists());
 }
 
 #[test]

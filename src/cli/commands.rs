@@ -540,14 +540,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 (args.seed, 0),
             )?;
             if let Some(path) = kb_files.get(index) {
-                let run = super::trust::RunRecord {
-                    seed: args.seed,
-                    hand: &hand.id,
-                    outcomes: args.outcomes.as_deref(),
-                    noise: level,
-                    episodes: args.noise.episodes,
-                    started,
-                };
+                let run = super::setup::run_record(&args, &hand, level, started);
                 super::trust::record_evidence(&runner.store, &session.queries, &run)?;
                 outputs.push((
                     path,

@@ -163,14 +163,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         series.push((name, windows));
         if let Some(runner) = runner {
             if let Some(path) = kb_files.get(index) {
-                let run = super::trust::RunRecord {
-                    seed: args.seed,
-                    hand: &hand.id,
-                    outcomes: args.outcomes.as_deref(),
-                    noise: level,
-                    episodes: args.noise.episodes,
-                    started,
-                };
+                let run = super::setup::run_record(&args, &hand, level, started);
                 super::trust::record_evidence(&runner.store, &session.queries, &run)?;
                 runner
                     .store

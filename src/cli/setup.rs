@@ -132,3 +132,20 @@ pub(super) fn approach_runs(
         .collect();
     Ok(super::server::runs(remote.as_ref(), &names, session)?)
 }
+
+/// What a saved knowledge base records of the run that learned it (its PROV-O activity).
+pub(super) fn run_record<'a>(
+    args: &'a ExperimentArgs,
+    hand: &'a Hand,
+    level: u8,
+    started: oxsdatatypes::DateTime,
+) -> super::trust::RunRecord<'a> {
+    super::trust::RunRecord {
+        seed: args.seed,
+        hand: &hand.id,
+        outcomes: args.outcomes.as_deref(),
+        noise: level,
+        episodes: args.noise.episodes,
+        started,
+    }
+}
