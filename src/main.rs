@@ -35,6 +35,7 @@ fn main() -> ExitCode {
     match cli::run(arguments, &given) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
+            cli::outputs::exit_if_interrupted();
             eprintln!("afford: {error}");
             if error.is_bad_input() {
                 ExitCode::from(2)

@@ -10,7 +10,7 @@ mod inspect;
 mod lifelong;
 mod manual;
 mod objects;
-mod outputs;
+pub mod outputs;
 mod records;
 mod results;
 pub(crate) mod server;

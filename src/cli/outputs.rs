@@ -144,25 +144,34 @@ pub fn on_interrupt() -> InterruptGuard {
         std::thread::spawn(|| {
             loop {
                 std::thread::sleep(std::time::Duration::from_millis(20));
-                if interrupt::SIGNALLED.load(Ordering::SeqCst) {
-                    let staging = interrupt::STAGING
-                        .lock()
-                        .unwrap_or_else(|e| e.into_inner())
-                        .take();
-                    if let Some(staging) = staging {
-                        // Workers may still be writing into it: try until it is gone.
-                        for _ in 0..50 {
-                            if std::fs::remove_dir_all(&staging).is_ok() || !staging.exists() {
-                                break;
-                            }
-                        }
-                    }
-                    std::process::exit(130);
-                }
+                exit_if_interrupted();
             }
         });
     }
     InterruptGuard
+}
+
+/// After a signal, remove the staged folder and end with status 130; otherwise return. The
+/// watcher calls it, and so does `main` before it reports an error: removing the folder can make
+/// a worker's write fail, and that error must not win the race and exit with its own status.
+pub fn exit_if_interrupted() {
+    use std::sync::atomic::Ordering;
+    if !interrupt::SIGNALLED.load(Ordering::SeqCst) {
+        return;
+    }
+    let staging = interrupt::STAGING
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .take();
+    if let Some(staging) = staging {
+        // Workers may still be writing into it: try until it is gone.
+        for _ in 0..50 {
+            if std::fs::remove_dir_all(&staging).is_ok() || !staging.exists() {
+                break;
+            }
+        }
+    }
+    std::process::exit(130);
 }
 
 /// Which folder an interrupt removes, until dropped.
