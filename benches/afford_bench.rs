@@ -8,9 +8,10 @@
 //! - experiment: per approach, trials per second at 10,000 trials (AFFORD_BENCH_TRIALS overrides)
 //!   and the time per attempt split into choosing, writing, rules and outcome; then peak RSS.
 
-use afford::approach::{Approach, PolicyOptions, RunnerFactory};
+use afford::approach::{Approach, PolicyOptions};
 use afford::dataset::Dataset;
 use afford::domain::{Grasp, Outcome};
+use afford::experiment::runner::RunnerFactory;
 use afford::experiment::{self, ExperimentConfig};
 use afford::knowledge::KnowledgeWriter;
 use afford::ontology::load::embedded_documents;

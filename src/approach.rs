@@ -1,19 +1,13 @@
-//! The approaches an experiment can run, and building a policy (with its own store) for each.
+//! The approaches an experiment can run, with their options, and the policy of each.
 
 use crate::domain::Grasp;
-use crate::error::Error;
-use crate::experiment::TrialRunner;
-use crate::knowledge::KnowledgeWriter;
-use crate::ontology::load::Document;
-use crate::policy::Policy;
 use crate::policy::baseline::{OraclePolicy, RandomPolicy};
 use crate::policy::hybrid::HybridPolicy;
 use crate::policy::ontology::OntologyPolicy;
 use crate::policy::thompson::ThompsonPolicy;
 use crate::policy::voting::{Terms, Ties, VotingPolicy};
-use crate::rules::RuleSet;
+use crate::policy::{Policy, PolicyError};
 use crate::store::queries::QuerySource;
-use crate::store::{Graph, KnowledgeStore};
 
 /// A grasp selection approach.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,71 +70,33 @@ impl Default for PolicyOptions {
     }
 }
 
-/// Everything needed to build runners, shared by the worker threads.
-pub struct RunnerFactory<'a> {
-    /// The ontology documents each worker's store loads.
-    pub documents: &'a [Document],
-    /// The SPARQL files.
-    pub queries: &'a QuerySource,
-    /// For each visited object, the grasps the oracle takes.
-    pub oracle: &'a [Vec<Grasp>],
-    /// The approach.
-    pub approach: Approach,
-    /// Its options.
-    pub options: PolicyOptions,
-}
-
-impl RunnerFactory<'_> {
-    /// A policy for this approach.
-    pub fn policy(&self) -> Result<Box<dyn Policy>, Error> {
-        Ok(match self.approach {
-            Approach::Ontology => {
-                Box::new(OntologyPolicy::new(self.queries, self.options.literal)?)
-            }
+impl Approach {
+    /// A policy for this approach with `options`, reading `queries`; the oracle takes, for each
+    /// visited object, the grasps in `oracle`.
+    pub fn policy(
+        self,
+        options: &PolicyOptions,
+        queries: &QuerySource,
+        oracle: &[Vec<Grasp>],
+    ) -> Result<Box<dyn Policy>, PolicyError> {
+        Ok(match self {
+            Approach::Ontology => Box::new(OntologyPolicy::new(queries, options.literal)?),
             Approach::Voting => Box::new(VotingPolicy::new(
-                self.queries,
-                self.options.terms,
-                self.options.ties,
-                self.options.no_repeat,
+                queries,
+                options.terms,
+                options.ties,
+                options.no_repeat,
             )?),
             Approach::Random => Box::new(RandomPolicy),
             Approach::Hybrid => Box::new(HybridPolicy::new(
-                self.queries,
-                self.options.switch,
-                self.options.diagnosis,
+                queries,
+                options.switch,
+                options.diagnosis,
             )?),
             Approach::Oracle => Box::new(OraclePolicy {
-                successes: self.oracle.to_vec(),
+                successes: oracle.to_vec(),
             }),
-            Approach::Thompson => Box::new(ThompsonPolicy::new(self.queries)?),
-        })
-    }
-
-    /// A runner with its own store holding the ontology.
-    pub fn runner(&self) -> Result<TrialRunner<'static>, Error> {
-        // The template: the ontology and what it entails, computed once per worker; each trial
-        // starts from a copy of it (a fresh store: oxigraph's in-memory store keeps every quad
-        // it ever held in its lists, which would slow a long run's lookups).
-        let template = KnowledgeStore::new();
-        template.load_documents(self.documents, Graph::Ontology)?;
-        crate::rules::entail(&template, self.queries, &[Graph::Ontology])?;
-        let quads: Vec<oxigraph::model::Quad> = template
-            .oxigraph()
-            .iter()
-            .collect::<Result<_, _>>()
-            .map_err(crate::store::StoreError::from)?;
-        let fresh = move || -> Result<KnowledgeStore, Error> {
-            let store = KnowledgeStore::new();
-            store.insert_quads(&quads)?;
-            Ok(store)
-        };
-        let rules = RuleSet::load(self.queries)?;
-        Ok(TrialRunner {
-            store: fresh()?,
-            writer: KnowledgeWriter::new(rules),
-            policy: self.policy()?,
-            fresh_store: Some(Box::new(fresh)),
-            timings: Default::default(),
+            Approach::Thompson => Box::new(ThompsonPolicy::new(queries)?),
         })
     }
 }

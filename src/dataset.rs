@@ -3,11 +3,24 @@
 
 use crate::catalogue::{Catalogue, CatalogueError};
 use crate::domain::{Grasp, Outcome};
-use crate::error::{EngineError, Error};
-use crate::experiment::OutcomeTable;
+use crate::failure::EngineError;
 use crate::ontology::vocab::local_name;
 use crate::simulation::quality::{self, GraspQuality};
 use crate::simulation::{self, Episode, EpisodeConfig};
+use crate::world::OutcomeTable;
+
+/// Why a dataset cannot be simulated or written: an object the simulator cannot model (bad
+/// input), or a hull or an encoder failing (the engine).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DatasetError {
+    /// A catalogue object cannot be simulated.
+    #[error(transparent)]
+    Catalogue(#[from] CatalogueError),
+    /// The engine failed.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
+}
 
 /// One simulated instance of the training set.
 #[derive(Debug, Clone)]
@@ -32,7 +45,7 @@ pub struct Dataset {
 
 impl Dataset {
     /// Simulate every catalogue object × 16 grasps in parallel (order independent of threads).
-    pub fn simulate(catalogue: &Catalogue, config: &EpisodeConfig) -> Result<Self, Error> {
+    pub fn simulate(catalogue: &Catalogue, config: &EpisodeConfig) -> Result<Self, DatasetError> {
         let models = catalogue
             .objects
             .iter()
@@ -52,13 +65,13 @@ impl Dataset {
                     quality: None,
                 })
             })
-            .collect::<Result<Vec<_>, Error>>()?;
+            .collect::<Result<Vec<_>, DatasetError>>()?;
         Ok(Dataset { instances })
     }
 
     /// Measure every instance's grasp quality from its squeeze's contacts (in parallel): what
     /// `afford dataset` reports; experiments need the outcomes only, and skip its cost.
-    pub fn measure_quality(&mut self, catalogue: &Catalogue) -> Result<(), Error> {
+    pub fn measure_quality(&mut self, catalogue: &Catalogue) -> Result<(), DatasetError> {
         use rayon::prelude::*;
         let models = catalogue
             .objects
@@ -67,7 +80,7 @@ impl Dataset {
             .collect::<Result<Vec<_>, _>>()?;
         self.instances
             .par_iter_mut()
-            .try_for_each(|instance| -> Result<(), Error> {
+            .try_for_each(|instance| -> Result<(), DatasetError> {
                 let measured = quality::grasp_quality(
                     &instance.episode.squeeze_contacts,
                     quality::characteristic_length(&models[instance.object]),
@@ -97,7 +110,7 @@ impl Dataset {
     /// The CSV of the design:
     /// `object,shape,size,region,force,force_newtons,mass_kg,friction,outcome,lift_height_m,slip_m,peak_force_n`
     /// and, after those, `epsilon,volume` (the grasp's quality), `steps,cause`.
-    pub fn to_csv(&self, catalogue: &Catalogue) -> Result<Vec<u8>, Error> {
+    pub fn to_csv(&self, catalogue: &Catalogue) -> Result<Vec<u8>, DatasetError> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         let csv_error = |e: csv::Error| EngineError::Csv {
             what: "dataset",

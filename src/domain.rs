@@ -364,6 +364,22 @@ impl FromStr for Outcome {
     }
 }
 
+/// splitmix64's finaliser (Steele, Lea and Flood 2014): a bijection of u64 whose outputs pass as
+/// independent for inputs that differ in few bits. Every seed of a run is derived through it.
+pub fn splitmix_finalise(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of item `index` (a trial, an episode, a robot) of a run with `seed`: splitmix64 of
+/// the pair, so streams are independent and do not depend on which thread draws them.
+pub fn derive_seed(seed: u64, index: u64) -> u64 {
+    splitmix_finalise(
+        (seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15)).wrapping_add(0x9E37_79B9_7F4A_7C15),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -95,6 +95,24 @@ const FIGURES: [Figure; 12] = [
     ),
 ];
 
+/// Why a hand cannot be selected: no hand of that name, or its figures cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SelectError {
+    /// No hand has that name.
+    #[error(transparent)]
+    Unknown(#[from] crate::domain::UnknownName),
+    /// The hand's figures cannot be used.
+    #[error(transparent)]
+    Hand(#[from] HandError),
+}
+
+impl SelectError {
+    /// Both are the input's fault: a name, or a hand's figures.
+    pub fn is_bad_input(&self) -> bool {
+        true
+    }
+}
+
 /// Why a hand cannot be simulated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("hand <{iri}>: {message}")]
@@ -201,7 +219,7 @@ impl Hands {
     /// The hand to run: the one named, or the default. The default is the ontology's entry of
     /// that name when there is one, else the simulator's built-in Barrett pinch (an ontology of
     /// its own objects need not state hands).
-    pub fn select(&self, id: Option<&str>) -> Result<Hand, crate::Error> {
+    pub fn select(&self, id: Option<&str>) -> Result<Hand, SelectError> {
         let id = id.unwrap_or(DEFAULT_HAND);
         match self.find(id) {
             Ok(entry) => Ok(Hand {

@@ -14,14 +14,12 @@
 //! column, each (shape, size) pair is one object, named `shape-size`; with one, each object is.
 
 use crate::domain::{Force, Grasp, Outcome, Region, UnknownName};
-use crate::experiment::{OutcomeTable, World};
 use crate::ontology::vocab::{GRASPING, local_name};
 use crate::policy::Perceived;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, StoreError};
+use crate::world::{OutcomeTable, TableObject, TableWorld};
 use oxigraph::model::{NamedNode, Term};
-use rand::RngExt;
-use rand::rngs::StdRng;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -148,30 +146,6 @@ fn force_of(given: &str) -> Result<Force, UnknownName> {
         return Ok(*force);
     }
     wanted.parse()
-}
-
-/// An object a table describes: its identifier and how policies perceive it.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct TableObject {
-    /// `shape-size` (`cylinder-small`), or the table's `object` cell.
-    pub id: String,
-    /// The shape value.
-    pub shape: NamedNode,
-    /// The size value.
-    pub size: NamedNode,
-}
-
-/// A world read from an outcome table.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TableWorld {
-    /// The file it came from.
-    pub source_name: String,
-    /// The objects visited, in the order the table first names them.
-    pub objects: Vec<TableObject>,
-    /// Each object's 16 outcomes: success, or the row's failure kind.
-    pub table: OutcomeTable,
-    /// `p_success[object][grasp index]`, when the table has that column.
-    pub p_success: Option<Vec<[f64; 16]>>,
 }
 
 /// The columns of a table, by position in its header.
@@ -316,23 +290,6 @@ impl TableWorld {
                 index,
                 shape: o.shape.clone(),
                 size: o.size.clone(),
-            })
-            .collect()
-    }
-
-    /// For each object, the grasps an oracle takes: the successes of a deterministic table, or
-    /// the grasps of the highest success probability (above 0) of a stochastic one.
-    pub fn best_grasps(&self) -> Vec<Vec<Grasp>> {
-        let Some(p) = &self.p_success else {
-            return self.table.successes();
-        };
-        p.iter()
-            .map(|row| {
-                let best = row.iter().copied().fold(0.0, f64::max);
-                Grasp::ALL
-                    .into_iter()
-                    .filter(|g| best > 0.0 && row[g.index()] == best)
-                    .collect()
             })
             .collect()
     }
@@ -481,18 +438,6 @@ fn assemble(source_name: &str, rows: Vec<Row>) -> Result<TableWorld, TableError>
         table,
         p_success: stochastic.then_some(p_success),
     })
-}
-
-impl World for TableWorld {
-    /// A deterministic table draws nothing; a stochastic one draws one Bernoulli from `rng`.
-    fn outcome(&self, object: usize, grasp: Grasp, rng: &mut StdRng) -> Outcome {
-        let recorded = self.table.outcomes[object][grasp.index()];
-        match &self.p_success {
-            None => recorded,
-            Some(p) if rng.random_bool(p[object][grasp.index()]) => Outcome::Success,
-            Some(_) => recorded,
-        }
-    }
 }
 
 #[cfg(test)]

@@ -19,11 +19,11 @@ use rayon::prelude::*;
 use crate::catalogue::Catalogue;
 use crate::domain::{Grasp, Outcome};
 use crate::error::Error;
-use crate::experiment::world::{bank_episode_seed, noise_level};
 use crate::ontology::vocab::{force_individual, local_name, region_individual};
 use crate::simulation::{self, EpisodeConfig, ObjectModel};
 use crate::store::KnowledgeStore;
 use crate::store::queries::QuerySource;
+use crate::world::{bank_episode_seed, noise_level};
 
 /// The query that lists a knowledge base's claims.
 pub const CLAIMS_QUERY: &str = "evidence/claims.rq";
@@ -389,15 +389,16 @@ pub fn provenance(store: &KnowledgeStore, queries: &QuerySource) -> Result<Prove
 /// draws from the seed, so any is accepted.
 pub fn choose_seed(given: Option<u64>, provenance: &Provenance, noise: u8) -> Result<u64, Error> {
     match given {
-        Some(seed) if noise > 0 && provenance.records(seed) => Err(Error::BadValue {
-            setting: crate::error::Setting::Seed,
+        Some(seed) if noise > 0 && provenance.records(seed) => Err(crate::setting::BadValue {
+            setting: crate::setting::Setting::Seed,
             value: seed.to_string(),
             expected: format!(
                 "a seed the knowledge base did not learn with ({}): its episodes are the ones \
                  the claims were learned from",
                 provenance.describe()
             ),
-        }),
+        }
+        .into()),
         Some(seed) => Ok(seed),
         None => Ok((DEFAULT_SEED..)
             .find(|seed| !provenance.records(*seed))
@@ -474,11 +475,12 @@ pub fn verify(
 ) -> Result<Report, Error> {
     let noise = noise_level(options.noise)?;
     if options.episodes == 0 {
-        return Err(Error::BadValue {
-            setting: crate::error::Setting::Episodes,
+        return Err(crate::setting::BadValue {
+            setting: crate::setting::Setting::Episodes,
             value: options.episodes.to_string(),
             expected: "at least 1 episode per claim and object".to_owned(),
-        });
+        }
+        .into());
     }
     let episodes = if options.noise == 0 {
         1

@@ -2,6 +2,9 @@
 
 mod util;
 
+// The library's modules import downwards, as ARCHITECTURE.md's layers draw them.
+mod layers;
+
 // Bad input leaves nothing: whole error lines, no outputs.
 mod bad_input;
 // `afford check` on the shipped ontology, and its bad inputs.

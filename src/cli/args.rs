@@ -276,7 +276,7 @@ pub enum Command {
         #[command(flatten)]
         protocol: ProtocolArgs,
         /// Noisy episodes simulated per object and grasp for the noisy worlds' figures.
-        #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
+        #[arg(long, value_name = "K", default_value_t = afford::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
         episodes: usize,
         /// Also run the paper's approaches and the hybrid on this outcome table.
         #[arg(long, value_name = "FILE.csv")]
@@ -471,7 +471,7 @@ pub struct NoiseArgs {
     #[arg(long, value_name = "LEVEL", default_value = "0")]
     pub noise: String,
     /// Noisy episodes simulated per object and grasp (with --noise 1-3); an attempt draws one.
-    #[arg(long, value_name = "K", default_value_t = afford::experiment::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
+    #[arg(long, value_name = "K", default_value_t = afford::world::DEFAULT_EPISODES, allow_negative_numbers = true, value_parser = at_least_one)]
     pub episodes: usize,
 }
 

@@ -14,10 +14,11 @@ use super::setup::{
 };
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
-use afford::approach::{Approach, PolicyOptions, RunnerFactory};
+use afford::approach::{Approach, PolicyOptions};
 use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
+use afford::experiment::runner::RunnerFactory;
 use afford::experiment::{self, ExperimentConfig, TrialRunner};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
@@ -325,7 +326,7 @@ pub fn figures(
     let staged = afford::output::StagedFolder::new(out_dir)?;
     interrupt.remove(staged.path());
     let trials_dir = staged.path().join("trials");
-    std::fs::create_dir_all(&trials_dir).map_err(|error| Error::Write {
+    std::fs::create_dir_all(&trials_dir).map_err(|error| afford::output::OutputError::Write {
         path: trials_dir.display().to_string(),
         error,
     })?;

@@ -3,7 +3,7 @@
 //! The library never names a flag; this is where flags are named.
 
 use afford::Error;
-use afford::error::Setting;
+use afford::setting::{BadValue, Setting};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -162,11 +162,14 @@ fn flag_of_name(kind: &str) -> Option<&'static str> {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Library(Error::BadValue {
-                setting,
-                value,
-                expected,
-            }) => write!(f, "{} {value}: expected {expected}", flag(*setting)),
+            CliError::Library(error) if error.bad_value().is_some() => {
+                let BadValue {
+                    setting,
+                    value,
+                    expected,
+                } = error.bad_value().expect("matched");
+                write!(f, "{} {value}: expected {expected}", flag(*setting))
+            }
             CliError::Library(Error::UnknownName(name)) => match flag_of_name(name.kind) {
                 Some(flag) => write!(f, "{flag}: {name}"),
                 None => write!(f, "{name}"),
@@ -269,11 +272,11 @@ mod tests {
 
     #[test]
     fn a_setting_is_reported_by_its_flag() {
-        let error = Error::BadValue {
+        let error = Error::from(BadValue {
             setting: Setting::NoiseLevel,
             value: "7".to_owned(),
             expected: "a level from 0 (nominal) to 3".to_owned(),
-        };
+        });
         assert_eq!(
             error.to_string(),
             "noise level 7: expected a level from 0 (nominal) to 3"

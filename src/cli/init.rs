@@ -2,7 +2,6 @@
 //! with `--ontology DIR/ontology --queries DIR/queries`.
 
 use super::error::CliError;
-use afford::Error;
 use afford::ontology::load;
 use afford::store::queries::EMBEDDED;
 use std::path::{Path, PathBuf};
@@ -49,7 +48,7 @@ pub fn init(dir: &Path) -> Result<(), CliError> {
     for folder in &folders {
         let mut missing: Vec<&Path> = folder.ancestors().take_while(|a| !a.exists()).collect();
         missing.reverse();
-        std::fs::create_dir_all(folder).map_err(|error| Error::Write {
+        std::fs::create_dir_all(folder).map_err(|error| afford::output::OutputError::Write {
             path: folder.display().to_string(),
             error,
         })?;
@@ -59,7 +58,7 @@ pub fn init(dir: &Path) -> Result<(), CliError> {
         .iter()
         .map(|(path, text)| (path.as_path(), text.as_bytes()))
         .collect();
-    if let Err(error) = afford::error::write_all_atomically(&borrowed) {
+    if let Err(error) = afford::output::write_all_atomically(&borrowed) {
         for folder in made.iter().rev() {
             let _ = std::fs::remove_dir(folder);
         }

@@ -27,7 +27,7 @@ pub fn simulate(
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
         if !svg && !is_stdout(path) {
-            return Err(afford::error::OutputError::NotSvg {
+            return Err(afford::output::OutputError::NotSvg {
                 path: path.display().to_string(),
             }
             .into());
@@ -54,7 +54,7 @@ pub fn simulate(
         &episode.squeeze_contacts,
         simulation::quality::characteristic_length(&model),
     )
-    .map_err(|e| afford::error::EngineError::Quality {
+    .map_err(|e| afford::failure::EngineError::Quality {
         iri: entry.iri.as_str().to_owned(),
         grasp: Grasp::new(region, force).to_string(),
         message: e.to_string(),

@@ -9,8 +9,8 @@ use super::setup::{
     experiment_world,
 };
 use super::{CliError, options, report};
-use afford::approach::RunnerFactory;
 use afford::experiment::lifelong::{self, Lifetime, Position, Window};
+use afford::experiment::runner::RunnerFactory;
 use afford::experiment::{self, TrialRunner};
 use afford::session::SessionOptions;
 use afford::store::{Graph, KnowledgeStore};

@@ -17,10 +17,11 @@ fn pages() -> Result<Vec<(String, Vec<u8>)>, Error> {
     for command in std::iter::once(&top).chain(top.get_subcommands()) {
         let man = clap_mangen::Man::new(command.clone());
         let mut roff = Vec::new();
-        man.render(&mut roff).map_err(|error| Error::Write {
-            path: "standard output".to_owned(),
-            error,
-        })?;
+        man.render(&mut roff)
+            .map_err(|error| afford::output::OutputError::Write {
+                path: "standard output".to_owned(),
+                error,
+            })?;
         pages.push((man.get_filename(), roff));
     }
     Ok(pages)
@@ -31,7 +32,7 @@ pub fn man(subcommand: Option<&str>, out_dir: Option<&Path>) -> Result<(), CliEr
     let pages = pages()?;
     if let Some(dir) = out_dir {
         check_output_dir(dir)?;
-        std::fs::create_dir_all(dir).map_err(|error| Error::Write {
+        std::fs::create_dir_all(dir).map_err(|error| afford::output::OutputError::Write {
             path: dir.display().to_string(),
             error,
         })?;
@@ -42,7 +43,7 @@ pub fn man(subcommand: Option<&str>, out_dir: Option<&Path>) -> Result<(), CliEr
             .zip(&pages)
             .map(|(path, (_, roff))| (path.as_path(), roff.as_slice()))
             .collect();
-        afford::error::write_all_atomically(&files)?;
+        afford::output::write_all_atomically(&files)?;
         eprintln!(
             "afford: wrote {} manual pages into {} (afford.1, afford-experiment.1, ...)",
             pages.len(),

@@ -335,7 +335,7 @@ fn show_query(name: &str, inputs: &Inputs) -> Result<(), CliError> {
     let shipped = name.strip_prefix("queries/").unwrap_or(name);
     let source = match &inputs.queries {
         Some(folder) => {
-            afford::session::check_queries_folder(folder)?;
+            afford::store::queries::check_queries_folder(folder)?;
             QuerySource::from_folder(folder)
         }
         None => QuerySource::embedded(),
@@ -454,7 +454,7 @@ fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
     } = args;
     if list {
         if let Some(folder) = &inputs.queries {
-            afford::session::check_queries_folder(folder)?;
+            afford::store::queries::check_queries_folder(folder)?;
         }
         let source = inputs
             .queries
@@ -511,7 +511,7 @@ fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
             )?
         }
         (Answer::Graph(_), Format::Csv | Format::Tsv) => {
-            return Err(afford::error::OutputError::GraphAsTable {
+            return Err(afford::output::OutputError::GraphAsTable {
                 name: name.to_owned(),
                 format: if format == Format::Csv {
                     "--format csv"
@@ -621,7 +621,7 @@ fn run_export(
             let mut triples = afford::store::export::one_ontology_header(store.triples(graphs)?);
             afford::store::sort_triples(&mut triples);
             afford::store::export::functional_syntax(&triples)
-                .map_err(|e| afford::error::OutputError::FunctionalSyntax {
+                .map_err(|e| afford::output::OutputError::FunctionalSyntax {
                     path: out.display().to_string(),
                     message: e.to_string(),
                 })

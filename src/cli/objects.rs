@@ -6,7 +6,7 @@ use super::args::{Inputs, ReportFormat};
 use super::records::{Cell, Records};
 use super::{options, report};
 use afford::Error;
-use afford::catalogues::{self, CatalogueChoice};
+use afford::catalogues::CatalogueChoice;
 use afford::domain::Region;
 use afford::session::SessionOptions;
 
@@ -44,7 +44,7 @@ pub fn list(objects: &str, format: ReportFormat, inputs: &Inputs) -> Result<(), 
     } else {
         &session.objects
     };
-    let rows = catalogues::listing(shown, &session.memberships, &session.hands)?;
+    let rows = afford::listing::listing(shown, &session.memberships, &session.hands)?;
     let hands: Vec<String> = rows
         .first()
         .map(|r| r.fits.iter().map(|(h, _)| h.clone()).collect())

@@ -16,7 +16,7 @@ pub use afford::output::{check_output_dir, is_stdout};
 
 /// Check, before any work, that every output can be written (see [`afford::output::check_outputs`]).
 pub fn check_outputs(paths: &[&Path]) -> Result<(), Error> {
-    afford::output::check_outputs(paths).map(drop)
+    Ok(afford::output::check_outputs(paths).map(drop)?)
 }
 
 /// The formats a saved graph (`--save-kb`, `--save-inferred`, `dataset --ttl`) is written in, by
@@ -109,7 +109,7 @@ pub fn chart_bytes(
 ) -> Result<Vec<u8>, Error> {
     if path.extension().and_then(|e| e.to_str()) == Some("png") {
         return afford::report::plot_png_with(title, axis, series, 1200, 750).map_err(|e| {
-            afford::error::EngineError::Chart {
+            afford::failure::EngineError::Chart {
                 figure: path.display().to_string(),
                 message: e.to_string(),
             }

@@ -3,8 +3,8 @@
 use super::args::{EndpointArgs, Inputs, ReadArgs};
 use super::error::CliError;
 use super::{options, print};
-use afford::approach::RunnerFactory;
 use afford::experiment::remote::RemoteRun;
+use afford::experiment::runner::RunnerFactory;
 use afford::served;
 use afford::session::Session;
 use afford::store::remote::Endpoint;

@@ -6,10 +6,11 @@ use super::commands::{ExperimentArgs, approach_of, hand_config, policy_options};
 use super::outputs::{check_graph_output, check_outputs, is_stdout, per_approach};
 use super::{CliError, worlds};
 use afford::approach::PolicyOptions;
-use afford::experiment::{self, remote::RemoteRun, world};
+use afford::experiment::{self, remote::RemoteRun};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
 use afford::session::Session;
+use afford::world;
 use std::path::{Path, PathBuf};
 
 /// The noise level of an experiment, once its counts are checked to be at least 1.

@@ -87,7 +87,7 @@ pub fn verify(args: &VerifyArgs) -> Result<(), CliError> {
             what: "a knowledge base: --data KB (or KB as an argument)",
         });
     };
-    let noise = afford::experiment::world::parse_noise_level(&args.noise)?;
+    let noise = afford::world::parse_noise_level(&args.noise)?;
     let formats = args
         .output
         .iter()
@@ -257,7 +257,7 @@ fn format_of(path: &Path) -> Result<ReportFormat, Error> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("tsv") => Ok(ReportFormat::Tsv),
         Some("json") => Ok(ReportFormat::Json),
-        _ => Err(afford::error::OutputError::ReportFormat {
+        _ => Err(afford::output::OutputError::ReportFormat {
             path: path.display().to_string(),
         }
         .into()),

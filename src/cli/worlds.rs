@@ -6,10 +6,11 @@ use afford::Error;
 use afford::domain::Grasp;
 use afford::experiment::Visits;
 use afford::experiment::difficulty::Difficulty;
-use afford::outcomes::{TableWorld, ValueNames};
+use afford::outcomes::ValueNames;
 use afford::policy::Perceived;
 use afford::session::Session;
 use afford::simulation::EpisodeConfig;
+use afford::world::TableWorld;
 use std::path::Path;
 
 /// An outcome table, its shape and size names resolved against the session's ontology.

@@ -8,16 +8,17 @@ pub mod difficulty;
 pub mod lifelong;
 pub mod protocol;
 pub mod remote;
+pub mod runner;
 pub mod setup;
 pub mod trials;
-pub mod world;
 
 use crate::catalogue::Catalogue;
-use crate::domain::{Grasp, Outcome};
+use crate::domain::{Grasp, derive_seed};
 use crate::error::Error;
 use crate::knowledge::KnowledgeWriter;
 use crate::policy::{Perceived, Policy, Situation};
 use crate::store::KnowledgeStore;
+use crate::world::World;
 use curve::Curve;
 pub use protocol::{BlockSummary, Protocol, block_summary};
 use rand::SeedableRng;
@@ -28,31 +29,6 @@ pub use setup::{Outcomes, Visits};
 use std::collections::HashSet;
 use std::ops::AddAssign;
 use std::time::{Duration, Instant};
-pub use world::{EpisodeBank, World};
-
-/// The outcome of every grasp on every object, as the simulator gave it (nominal world).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct OutcomeTable {
-    /// Object identifiers, in catalogue order.
-    pub objects: Vec<String>,
-    /// `outcomes[object][grasp index]`.
-    pub outcomes: Vec<[Outcome; 16]>,
-}
-
-impl OutcomeTable {
-    /// The successful grasps of each object.
-    pub fn successes(&self) -> Vec<Vec<Grasp>> {
-        self.outcomes
-            .iter()
-            .map(|row| {
-                Grasp::ALL
-                    .into_iter()
-                    .filter(|g| row[g.index()].is_success())
-                    .collect()
-            })
-            .collect()
-    }
-}
 
 /// How to run an experiment.
 #[derive(Debug, Clone)]
@@ -131,16 +107,6 @@ pub struct ExperimentResult {
     pub timings: AttemptTimings,
 }
 
-/// A seed for trial `index` of a run with `seed`: splitmix64 of the pair, so streams are
-/// independent and do not depend on which thread runs the trial.
-pub fn trial_seed(seed: u64, index: u64) -> u64 {
-    let mut z = seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// Mixed into the master seed for the worlds' streams, so they are apart from the policies'.
 const WORLD_STREAM: u64 = 0x5EED_0FA0_B5E4_7ED0;
 
@@ -148,14 +114,14 @@ const WORLD_STREAM: u64 = 0x5EED_0FA0_B5E4_7ED0;
 /// many times the trial tried that grasp on that object before), never on how many numbers the
 /// policy drew, so every approach meets the same world and comparisons under noise are paired.
 pub fn attempt_stream(seed: u64, trial: u64, object: usize, grasp: Grasp, repeat: usize) -> StdRng {
-    let trial = trial_seed(seed ^ WORLD_STREAM, trial);
-    let cell = trial_seed(trial, (object * Grasp::ALL.len() + grasp.index()) as u64);
-    StdRng::seed_from_u64(trial_seed(cell, repeat as u64))
+    let trial = derive_seed(seed ^ WORLD_STREAM, trial);
+    let cell = derive_seed(trial, (object * Grasp::ALL.len() + grasp.index()) as u64);
+    StdRng::seed_from_u64(derive_seed(cell, repeat as u64))
 }
 
 /// The trials' object orders: random permutations, none repeated while distinct ones remain.
 pub fn orders(objects: usize, trials: usize, seed: u64) -> Vec<Vec<usize>> {
-    permutations(objects, trials, trial_seed(seed, u64::MAX))
+    permutations(objects, trials, derive_seed(seed, u64::MAX))
 }
 
 /// `trials` random permutations of `0..objects` from the RNG seeded with `stream`, none repeated
@@ -234,7 +200,7 @@ impl TrialRunner<'_> {
         cap: usize,
         (seed, trial): (u64, u64),
     ) -> Result<TrialRecord, Error> {
-        let rng = &mut StdRng::seed_from_u64(trial_seed(seed, trial));
+        let rng = &mut StdRng::seed_from_u64(derive_seed(seed, trial));
         let started = Instant::now();
         // Time inside attempts; the rest of the order is setup.
         let mut in_attempts = Duration::ZERO;
@@ -351,7 +317,7 @@ where
     F: Fn() -> Result<TrialRunner<'a>, Error> + Sync,
 {
     if let Some(block) = protocol.blocks.iter().find(|b| b.end > perceived.len()) {
-        return Err(crate::error::EngineError::BlockBeyondObjects {
+        return Err(crate::failure::EngineError::BlockBeyondObjects {
             start: block.start,
             end: block.end,
             perceived: perceived.len(),
@@ -368,7 +334,7 @@ where
             |runner, (index, order)| {
                 let runner = runner
                     .as_mut()
-                    .map_err(|e| crate::error::EngineError::Worker { message: e.clone() })?;
+                    .map_err(|e| crate::failure::EngineError::Worker { message: e.clone() })?;
                 let record = runner.run(
                     perceived,
                     world,

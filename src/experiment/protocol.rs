@@ -6,8 +6,7 @@
 
 use super::curve::mean_and_ci95;
 use super::{
-    ExperimentConfig, ExperimentResult, TrialRecord, TrialRunner, World, permutations,
-    run_protocol, trial_seed,
+    ExperimentConfig, ExperimentResult, TrialRecord, TrialRunner, World, permutations, run_protocol,
 };
 use crate::error::Error;
 use crate::policy::Perceived;
@@ -57,7 +56,7 @@ impl Protocol {
     pub fn orders(&self, trials: usize, seed: u64) -> Vec<Vec<usize>> {
         let mut orders: Vec<Vec<usize>> = vec![Vec::with_capacity(self.positions()); trials];
         for (k, block) in self.blocks.iter().enumerate() {
-            let stream = trial_seed(seed, u64::MAX - k as u64);
+            let stream = crate::domain::derive_seed(seed, u64::MAX - k as u64);
             for (order, permutation) in
                 orders
                     .iter_mut()
@@ -136,7 +135,7 @@ where
         .blocks
         .len()
         .checked_sub(1)
-        .ok_or(crate::error::EngineError::EmptyProtocol)?;
+        .ok_or(crate::failure::EngineError::EmptyProtocol)?;
     let transfer = run_protocol(config, protocol, perceived, world, &make_runner, progress)?;
     let alone = run_protocol(
         config,

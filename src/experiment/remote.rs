@@ -8,11 +8,11 @@
 //! locally over the robot's own knowledge (they join an attempt with its object type and the
 //! ontology only, never two robots' attempts) and their conclusions travel with the attempt.
 
+use super::runner::RunnerFactory;
 use super::{
     AttemptTimings, ExperimentConfig, ExperimentResult, TrialRecord, TrialRunner, World,
-    curve::Curve, orders, trial_seed,
+    curve::Curve, orders,
 };
-use crate::approach::RunnerFactory;
 use crate::error::Error;
 use crate::policy::Perceived;
 use crate::store::queries::QuerySource;
@@ -31,7 +31,7 @@ pub fn robot_seed(seed: u64, robot: usize) -> u64 {
     if robot == 0 {
         seed
     } else {
-        trial_seed(seed ^ FLEET_STREAM, robot as u64)
+        crate::domain::derive_seed(seed ^ FLEET_STREAM, robot as u64)
     }
 }
 

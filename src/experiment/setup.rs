@@ -2,16 +2,17 @@
 //! perceive them), where each attempt's outcome comes from, and what an oracle knows. It is either
 //! the simulated catalogue (nominal or noisy) or an outcome table read from a file.
 
+use super::perceive_catalogue;
 use super::protocol::Protocol;
-use super::world::{EpisodeBank, World, noise_level};
-use super::{OutcomeTable, perceive_catalogue};
 use crate::catalogue::Catalogue;
 use crate::dataset::Dataset;
 use crate::domain::Grasp;
 use crate::error::Error;
-use crate::outcomes::TableWorld;
 use crate::policy::Perceived;
 use crate::simulation::EpisodeConfig;
+use crate::world::OutcomeTable;
+use crate::world::TableWorld;
+use crate::world::{EpisodeBank, World, noise_level};
 
 /// Where the attempts' outcomes come from.
 pub enum Outcomes {

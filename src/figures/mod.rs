@@ -3,11 +3,14 @@
 //! nominal world, the hybrid's switch, and every approach against noise; each as SVG, PNG and CSV,
 //! and report.md setting our figures beside the paper's statements.
 
-use crate::approach::{Approach, RunnerFactory};
-use crate::error::{EngineError, Error, write_atomically};
+use crate::approach::Approach;
+use crate::error::Error;
 use crate::experiment::curve::Curve;
+use crate::experiment::runner::RunnerFactory;
 use crate::experiment::{self, ExperimentConfig, TrialRecord, Visits};
+use crate::failure::EngineError;
 use crate::hands::Hand;
+use crate::output::write_atomically;
 use crate::report::{self, Series, XAxis};
 use crate::session::Session;
 use crate::simulation::EpisodeConfig;

@@ -1,6 +1,8 @@
 use super::*;
 use crate::session::Session;
-use rand::SeedableRng;
+use crate::world::World;
+use rand::{RngExt, SeedableRng};
+use rand::rngs::StdRng;
 
 fn names() -> ValueNames {
     let session = Session::open(&Default::default()).unwrap();

@@ -7,13 +7,20 @@ mod staged;
 
 pub use staged::StagedFolder;
 
-use crate::error::Error;
 use std::path::{Path, PathBuf};
 
 /// Outputs that cannot be written as asked (found before any work where they can be).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum OutputError {
+    /// A file could not be written.
+    #[error("{path}: cannot write: {error}")]
+    Write {
+        /// The target.
+        path: String,
+        /// The cause.
+        error: std::io::Error,
+    },
     /// Two outputs asked for standard output.
     #[error("-: only one output can go to standard output")]
     OneStdout,
@@ -189,15 +196,15 @@ pub enum Destination {
 
 /// Resolve an output to what it names, checking that it can be written: a regular file's folder
 /// exists and takes a new file; a folder is refused.
-pub fn resolve(path: &Path) -> Result<Destination, Error> {
+pub fn resolve(path: &Path) -> Result<Destination, OutputError> {
     if is_stdout(path) {
         return Ok(Destination::Stdout);
     }
-    let cannot = |why: String| Error::Write {
+    let cannot = |why: String| OutputError::Write {
         path: path.display().to_string(),
         error: std::io::Error::new(std::io::ErrorKind::InvalidInput, why),
     };
-    let real = follow_links(path).map_err(|error| Error::Write {
+    let real = follow_links(path).map_err(|error| OutputError::Write {
         path: path.display().to_string(),
         error,
     })?;
@@ -213,11 +220,11 @@ pub fn resolve(path: &Path) -> Result<Destination, Error> {
                     format!("the folder {} does not exist", folder.display())
                 }));
             }
-            let folder = folder.canonicalize().map_err(|error| Error::Write {
+            let folder = folder.canonicalize().map_err(|error| OutputError::Write {
                 path: path.display().to_string(),
                 error,
             })?;
-            probe(&folder).map_err(|error| Error::Write {
+            probe(&folder).map_err(|error| OutputError::Write {
                 path: path.display().to_string(),
                 error,
             })?;
@@ -246,7 +253,7 @@ fn follow_links(path: &Path) -> std::io::Result<PathBuf> {
 
 /// Check, before any work, every output of a command: each can be written (see [`resolve`]), at
 /// most one is standard output, and no two name one file or device.
-pub fn check_outputs(paths: &[&Path]) -> Result<Vec<Destination>, Error> {
+pub fn check_outputs(paths: &[&Path]) -> Result<Vec<Destination>, OutputError> {
     let mut resolved: Vec<(&Path, Destination)> = Vec::with_capacity(paths.len());
     for &path in paths {
         let destination = resolve(path)?;
@@ -258,8 +265,7 @@ pub fn check_outputs(paths: &[&Path]) -> Result<Vec<Destination>, Error> {
                     second: path.display().to_string(),
                     target: target.display().to_string(),
                 },
-            }
-            .into());
+            });
         }
         resolved.push((path, destination));
     }
@@ -268,7 +274,7 @@ pub fn check_outputs(paths: &[&Path]) -> Result<Vec<Destination>, Error> {
 
 /// Check an output folder before any work: it is a folder that takes a new file, or it can be
 /// created (its nearest existing ancestor is such a folder).
-pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
+pub fn check_output_dir(dir: &Path) -> Result<(), OutputError> {
     let mut existing = dir;
     while !existing.exists() {
         existing = match existing.parent() {
@@ -277,7 +283,7 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
         };
     }
     if !existing.is_dir() {
-        return Err(Error::Write {
+        return Err(OutputError::Write {
             path: dir.display().to_string(),
             error: std::io::Error::new(
                 std::io::ErrorKind::InvalidInput,
@@ -285,7 +291,7 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
             ),
         });
     }
-    probe(existing).map_err(|error| Error::Write {
+    probe(existing).map_err(|error| OutputError::Write {
         path: dir.display().to_string(),
         error,
     })
@@ -310,10 +316,17 @@ fn probe(folder: &Path) -> std::io::Result<()> {
     std::fs::remove_file(&file)
 }
 
+impl OutputError {
+    /// Every output problem is the user's input: a path, a format, a folder (exit status 2).
+    pub fn is_bad_input(&self) -> bool {
+        true
+    }
+}
+
 /// Write a command's outputs other than standard output: the files all or none (each beside its
 /// real target, then renamed over it), then each device or FIFO in place, once every file is in
 /// place. Returns the bytes meant for standard output, for the caller to print last.
-pub fn write_outputs<'a>(files: &[(&Path, &'a [u8])]) -> Result<Option<&'a [u8]>, Error> {
+pub fn write_outputs<'a>(files: &[(&Path, &'a [u8])]) -> Result<Option<&'a [u8]>, OutputError> {
     let mut regular: Vec<(PathBuf, &[u8], &Path)> = Vec::new();
     let mut in_place: Vec<(PathBuf, &[u8], &Path)> = Vec::new();
     let mut stdout = None;
@@ -328,7 +341,7 @@ pub fn write_outputs<'a>(files: &[(&Path, &'a [u8])]) -> Result<Option<&'a [u8]>
     let targets: Vec<(&Path, &[u8])> = regular.iter().map(|(t, b, _)| (t.as_path(), *b)).collect();
     write_all_atomically(&targets).map_err(|error| match error {
         // The message names the output as given, not the link's target.
-        Error::Write { path, error } => Error::Write {
+        OutputError::Write { path, error } => OutputError::Write {
             path: regular
                 .iter()
                 .find(|(t, _, _)| t.display().to_string() == path)
@@ -344,7 +357,7 @@ pub fn write_outputs<'a>(files: &[(&Path, &'a [u8])]) -> Result<Option<&'a [u8]>
             .write(true)
             .open(&target)
             .and_then(|mut f| f.write_all(bytes).and_then(|()| f.flush()))
-            .map_err(|error| Error::Write {
+            .map_err(|error| OutputError::Write {
                 path: given.display().to_string(),
                 error,
             })?;
@@ -354,7 +367,7 @@ pub fn write_outputs<'a>(files: &[(&Path, &'a [u8])]) -> Result<Option<&'a [u8]>
 
 /// Write a file atomically: to a temporary file beside it, then renamed over it, so a killed run
 /// never leaves a truncated file.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_all_atomically(&[(path, bytes)])
 }
 
@@ -362,8 +375,8 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 /// only once every one is written are they renamed into place. If a rename still fails, the files
 /// already renamed are removed again, so a failed run leaves none of its outputs. A new file gets
 /// the mode of any new file (0666 less the umask); a file written over keeps its mode.
-pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<(), Error> {
-    let failed = |path: &Path, error: std::io::Error| Error::Write {
+pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<(), OutputError> {
+    let failed = |path: &Path, error: std::io::Error| OutputError::Write {
         path: path.display().to_string(),
         error,
     };

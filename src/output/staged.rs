@@ -1,8 +1,8 @@
 //! A folder of outputs written whole (`afford figures`): staged beside its target, renamed into
 //! place once complete.
 
+use super::OutputError;
 use super::{check_output_dir, folder_of};
-use crate::error::Error;
 use std::path::{Path, PathBuf};
 
 /// A folder of outputs written whole: staged in a temporary folder beside its target (in the
@@ -17,7 +17,7 @@ pub struct StagedFolder {
 
 impl StagedFolder {
     /// Stage `target` (checked first by [`check_output_dir`]).
-    pub fn new(target: &Path) -> Result<StagedFolder, Error> {
+    pub fn new(target: &Path) -> Result<StagedFolder, OutputError> {
         check_output_dir(target)?;
         let mut beside = folder_of(target);
         while !beside.is_dir() {
@@ -28,7 +28,7 @@ impl StagedFolder {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "figures".to_owned());
         let staging = beside.join(format!(".tmp.{name}.{}", std::process::id()));
-        std::fs::create_dir(&staging).map_err(|error| Error::Write {
+        std::fs::create_dir(&staging).map_err(|error| OutputError::Write {
             path: staging.display().to_string(),
             error,
         })?;
@@ -47,8 +47,8 @@ impl StagedFolder {
     /// Put the staged folder in place: renamed whole to a new or empty target; into a target
     /// that holds files already, each staged entry renamed over its namesake (a folder swapped
     /// with the old one, which is then removed), the target's other files left as they were.
-    pub fn commit(mut self) -> Result<(), Error> {
-        let failed = |path: &Path, error: std::io::Error| Error::Write {
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        let failed = |path: &Path, error: std::io::Error| OutputError::Write {
             path: path.display().to_string(),
             error,
         };

@@ -2,7 +2,7 @@
 
 use super::{Choice, Policy, Situation};
 use crate::domain::Grasp;
-use crate::error::Error;
+use crate::policy::PolicyError;
 use rand::prelude::*;
 use rand::rngs::StdRng;
 
@@ -16,7 +16,11 @@ impl Policy for RandomPolicy {
         "random".to_owned()
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         Ok(untried_at_random(situation.tried, rng))
     }
 }
@@ -51,7 +55,11 @@ impl Policy for OraclePolicy {
         "oracle".to_owned()
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         let known = &self.successes[situation.object.index];
         match known.choose(rng) {
             Some(grasp) => Ok(Choice {

@@ -3,7 +3,7 @@
 //! queries (votes, Thompson's counts) checked to give one row for each of the 16 grasps.
 
 use crate::domain::{Force, Grasp, Region};
-use crate::error::Error;
+use crate::policy::PolicyError;
 use crate::store::{KnowledgeStore, Query, StoreError};
 use oxigraph::model::{NamedNode, Term};
 use oxigraph::sparql::QuerySolution;
@@ -43,7 +43,7 @@ pub(crate) fn rows_about(
     shape: &NamedNode,
     size: &NamedNode,
     more: &[(&str, Term)],
-) -> Result<Vec<QuerySolution>, Error> {
+) -> Result<Vec<QuerySolution>, PolicyError> {
     let mut bindings = vec![
         ("shape", shape.clone().into()),
         ("size", size.clone().into()),

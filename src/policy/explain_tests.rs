@@ -6,7 +6,7 @@
 use super::test_kb::{Kb, object};
 use super::{Choice, Perceived, Policy, Situation};
 use crate::domain::{Grasp, Outcome};
-use crate::error::Error;
+use crate::policy::PolicyError;
 use crate::policy::hybrid::{self, HybridPolicy};
 use crate::policy::ontology::{self, OntologyPolicy};
 use crate::policy::thompson::ThompsonPolicy;
@@ -43,7 +43,7 @@ fn random_kb(seed: u64, attempts: usize) -> Kb {
 
 /// A policy under test: its `choose`, and its `explain` reduced to the choice, with a check of
 /// the explanation against its own evidence.
-type Explain = Box<dyn Fn(&Situation<'_>, &mut StdRng) -> Result<Choice, Error>>;
+type Explain = Box<dyn Fn(&Situation<'_>, &mut StdRng) -> Result<Choice, PolicyError>>;
 
 fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
     let queries = &kb.queries;

@@ -20,8 +20,8 @@ use super::ontology::{Evidence, EvidenceQuery, Rung, cascade};
 use super::voting::{self, Terms, Ties, VoteQuery, VoteRow};
 use super::{Choice, Policy, Situation};
 use crate::domain::{Grasp, Region};
-use crate::error::Error;
 use crate::ontology::vocab::grasping;
+use crate::policy::PolicyError;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query};
 use oxigraph::model::{NamedNode, Term};
@@ -62,7 +62,7 @@ pub struct HybridPolicy {
 
 impl HybridPolicy {
     /// The policy with the shipped (or overridden) queries.
-    pub fn new(queries: &QuerySource, switch: usize, diagnosis: bool) -> Result<Self, Error> {
+    pub fn new(queries: &QuerySource, switch: usize, diagnosis: bool) -> Result<Self, PolicyError> {
         Ok(HybridPolicy {
             rules: EvidenceQuery::new(queries)?,
             votes: VoteQuery::new(queries, Terms::EQ1)?,
@@ -79,7 +79,7 @@ impl HybridPolicy {
         store: &KnowledgeStore,
         shape: &NamedNode,
         size: &NamedNode,
-    ) -> Result<Diagnosis, Error> {
+    ) -> Result<Diagnosis, PolicyError> {
         let rows = rows_about(store, &self.diagnosis_query, shape, size, &[])?;
         Ok(Diagnosis::from_rows(&rows))
     }
@@ -90,7 +90,7 @@ impl HybridPolicy {
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Explanation, Error> {
+    ) -> Result<Explanation, PolicyError> {
         let (store, object) = (situation.store, situation.object);
         let evidence = self.rules.read(store, &object.shape, &object.size)?;
         let diagnosis = if self.diagnosis {
@@ -216,7 +216,7 @@ fn vote_among(
     candidates: &[Grasp],
     tried: &[Grasp],
     rng: &mut StdRng,
-) -> Result<voting::Decision, Error> {
+) -> Result<voting::Decision, PolicyError> {
     let pool: Vec<VoteRow> = votes
         .iter()
         .filter(|row| candidates.contains(&row.grasp))
@@ -328,7 +328,11 @@ impl Policy for HybridPolicy {
         name
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         let explanation = self.explain(situation, rng)?;
         self.branches[explanation.decision.branch()] += 1;
         Ok(explanation.choice())

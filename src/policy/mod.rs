@@ -23,7 +23,6 @@ pub(crate) mod test_kb;
 pub use evidence::{force_of, region_of};
 
 use crate::domain::Grasp;
-use crate::error::Error;
 use crate::store::KnowledgeStore;
 use oxigraph::model::NamedNode;
 use rand::rngs::StdRng;
@@ -58,17 +57,35 @@ pub struct Choice {
     pub reason: String,
 }
 
+impl PolicyError {
+    /// True when the user's input is at fault: a query file of theirs that cannot be read.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            PolicyError::Store(error) => error.is_bad_input(),
+            PolicyError::NoFiniteVote { .. } | PolicyError::NothingToChoose { .. } => false,
+        }
+    }
+}
+
 /// A grasp selection policy.
 pub trait Policy: Send {
     /// The policy's name.
     fn name(&self) -> String;
     /// Pick the next grasp.
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error>;
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError>;
 }
 
-/// A failure of a policy's decision (an engine failure, not bad input: exit status 1).
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+/// A failure of a policy's decision: its query (whose fault the store's error tells) or the
+/// decision itself (an engine failure, not bad input: exit status 1).
+#[derive(Debug, thiserror::Error)]
 pub enum PolicyError {
+    /// The policy's query could not be read or answered.
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
     /// Every vote is NaN or infinite, so no grasp has the largest V.
     #[error("{policy}: no grasp has a finite vote")]
     NoFiniteVote {

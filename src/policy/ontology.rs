@@ -11,7 +11,7 @@
 use super::evidence::{grasp_of, rows_about};
 use super::{Choice, Policy, Situation};
 use crate::domain::Grasp;
-use crate::error::Error;
+use crate::policy::PolicyError;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query};
 use oxigraph::model::{NamedNode, Term};
@@ -81,7 +81,7 @@ pub struct EvidenceQuery {
 
 impl EvidenceQuery {
     /// The reader with queries/policy/ontology_evidence.rq.
-    pub fn new(queries: &QuerySource) -> Result<Self, Error> {
+    pub fn new(queries: &QuerySource) -> Result<Self, PolicyError> {
         Ok(EvidenceQuery {
             query: queries.query("policy/ontology_evidence.rq")?,
         })
@@ -93,7 +93,7 @@ impl EvidenceQuery {
         store: &KnowledgeStore,
         shape: &NamedNode,
         size: &NamedNode,
-    ) -> Result<Evidence, Error> {
+    ) -> Result<Evidence, PolicyError> {
         let rows = rows_about(store, &self.query, shape, size, &[])?;
         Ok(Evidence::from_rows(&rows))
     }
@@ -256,7 +256,7 @@ pub struct OntologyPolicy {
 
 impl OntologyPolicy {
     /// The policy with queries/policy/ontology_evidence.rq.
-    pub fn new(queries: &QuerySource, literal: bool) -> Result<Self, Error> {
+    pub fn new(queries: &QuerySource, literal: bool) -> Result<Self, PolicyError> {
         Ok(OntologyPolicy {
             evidence_query: EvidenceQuery::new(queries)?,
             literal,
@@ -270,7 +270,7 @@ impl OntologyPolicy {
         store: &KnowledgeStore,
         shape: &Term,
         size: &Term,
-    ) -> Result<Evidence, Error> {
+    ) -> Result<Evidence, PolicyError> {
         match (shape, size) {
             (Term::NamedNode(shape), Term::NamedNode(size)) => {
                 self.evidence_query.read(store, shape, size)
@@ -285,7 +285,7 @@ impl OntologyPolicy {
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Explanation, Error> {
+    ) -> Result<Explanation, PolicyError> {
         let object = situation.object;
         let evidence = self
             .evidence_query
@@ -304,7 +304,11 @@ impl Policy for OntologyPolicy {
         }
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         Ok(self.explain(situation, rng)?.choice())
     }
 }

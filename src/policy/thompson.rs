@@ -12,7 +12,6 @@
 use super::evidence::{GraspRow, rows_about, rows_by_grasp};
 use super::{Choice, Policy, PolicyError, Situation};
 use crate::domain::Grasp;
-use crate::error::Error;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query, StoreError};
 use oxigraph::model::NamedNode;
@@ -130,7 +129,7 @@ pub struct ThompsonPolicy {
 
 impl ThompsonPolicy {
     /// The policy with queries/thompson/evidence.rq.
-    pub fn new(queries: &QuerySource) -> Result<Self, Error> {
+    pub fn new(queries: &QuerySource) -> Result<Self, PolicyError> {
         Ok(ThompsonPolicy {
             query: queries.query("thompson/evidence.rq")?,
         })
@@ -142,9 +141,9 @@ impl ThompsonPolicy {
         store: &KnowledgeStore,
         shape: &NamedNode,
         size: &NamedNode,
-    ) -> Result<Vec<Evidence>, Error> {
+    ) -> Result<Vec<Evidence>, PolicyError> {
         let rows = rows_about(store, &self.query, shape, size, &[])?;
-        evidence_from_solutions(&self.query.source_name, &rows).map_err(Error::from)
+        evidence_from_solutions(&self.query.source_name, &rows).map_err(PolicyError::from)
     }
 
     /// The evidence for the situation's object and the decision over it: what `choose` returns
@@ -153,7 +152,7 @@ impl ThompsonPolicy {
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Explanation, Error> {
+    ) -> Result<Explanation, PolicyError> {
         let object = situation.object;
         let evidence = self.evidence(situation.store, &object.shape, &object.size)?;
         let decision = decide(&evidence, situation.tried, rng)?;
@@ -250,7 +249,11 @@ impl Decision {
 /// The decision over the evidence: one θ drawn from each grasp's posterior, in grasp order (so a
 /// choice always takes 16 Beta draws from `rng`), and the largest θ among the grasps not in
 /// `tried` (all of them once every grasp was tried).
-pub fn decide(evidence: &[Evidence], tried: &[Grasp], rng: &mut StdRng) -> Result<Decision, Error> {
+pub fn decide(
+    evidence: &[Evidence],
+    tried: &[Grasp],
+    rng: &mut StdRng,
+) -> Result<Decision, PolicyError> {
     let draws: Vec<Draw> = evidence
         .iter()
         .map(|e| {
@@ -308,7 +311,11 @@ impl Policy for ThompsonPolicy {
         "thompson".to_owned()
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         Ok(self.explain(situation, rng)?.choice())
     }
 }

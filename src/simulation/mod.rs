@@ -339,12 +339,10 @@ pub fn simulate_all(objects: &[ObjectModel], config: &EpisodeConfig) -> Vec<Epis
 
 /// The seed of one episode of a seeded batch (splitmix64 of the batch seed and the indices).
 pub fn episode_seed(seed: u64, object_index: usize, grasp: Grasp) -> u64 {
-    let mut z = seed
-        ^ (object_index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (grasp.index() as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    crate::domain::splitmix_finalise(
+        seed ^ (object_index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ (grasp.index() as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
+    )
 }
 
 /// Benchmark body: every grasp on every object, one after the other on this thread.

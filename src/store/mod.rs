@@ -158,6 +158,23 @@ fn position_text(position: &Option<Position>) -> String {
 }
 
 impl StoreError {
+    /// True when the user's input is at fault (a query, a file, an endpoint, a run id: exit
+    /// status 2), false when the store or the server failed (1).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            StoreError::Syntax { .. }
+                | StoreError::RuleRefused { .. }
+                | StoreError::Read { .. }
+                | StoreError::Io { .. }
+                | StoreError::UnexpectedResult { .. }
+                | StoreError::BadEndpoint { .. }
+                | StoreError::BadRunId { .. }
+                | StoreError::RunExists { .. }
+                | StoreError::NoSuchRun { .. }
+        )
+    }
+
     /// A syntax error from oxigraph's SPARQL parser, with the position taken out of its message
     /// and its list of expected tokens made short (what stands there, and what could).
     pub fn syntax(

@@ -204,6 +204,100 @@ pub fn summary(text: &str) -> String {
     }
 }
 
+/// A folder of SPARQL given to override the embedded files that is not laid out as afford reads
+/// it: what was found, and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct QueriesFolderError(pub String);
+
+/// A `--queries` folder must exist and be laid out like queries/: a misspelt folder, a subfolder
+/// afford does not read (`rule/` for `rules/`) or a file of a fixed name afford never runs
+/// would otherwise leave the embedded SPARQL running silently.
+pub fn check_queries_folder(folder: &Path) -> Result<(), QueriesFolderError> {
+    let shown = folder.display();
+    if !folder.is_dir() {
+        return Err(QueriesFolderError(format!(
+            "{shown}: no such folder: expected a folder of SPARQL laid out like queries/ \
+             (rules/, policy/, voting/, ...)"
+        )));
+    }
+    let embedded: Vec<&str> = EMBEDDED.iter().map(|(path, _)| *path).collect();
+    let mut known: Vec<&str> = embedded
+        .iter()
+        .filter_map(|path| path.split_once('/').map(|(dir, _)| dir))
+        .collect();
+    known.sort();
+    known.dedup();
+    // Folders whose files are found by listing them: a new file there is read too.
+    let listed = ["rules", "entailment", "examples"];
+    let entries = |dir: &Path| -> Result<Vec<(String, bool)>, QueriesFolderError> {
+        let read = std::fs::read_dir(dir).map_err(|error| {
+            QueriesFolderError(format!("{}: cannot read: {error}", dir.display()))
+        })?;
+        let mut names: Vec<(String, bool)> = read
+            .flatten()
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    e.path().is_dir(),
+                )
+            })
+            .filter(|(name, _)| !name.starts_with('.'))
+            .collect();
+        names.sort();
+        Ok(names)
+    };
+    let mut read_any = false;
+    for (name, is_dir) in entries(folder)? {
+        if !is_dir {
+            read_any |= embedded.contains(&name.as_str());
+            continue;
+        }
+        if !known.contains(&name.as_str()) {
+            let hint = crate::domain::nearest(&name, &known)
+                .map(|n| format!(" (did you mean {n}/?)"))
+                .unwrap_or_default();
+            return Err(QueriesFolderError(format!(
+                "{}: a folder afford does not read: expected {}{hint}",
+                folder.join(&name).display(),
+                known
+                    .iter()
+                    .map(|k| format!("{k}/"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        for (file, _) in entries(&folder.join(&name))? {
+            let path = format!("{name}/{file}");
+            let sparql = file.ends_with(".rq") || file.ends_with(".ru");
+            if embedded.contains(&path.as_str()) || (listed.contains(&name.as_str()) && sparql) {
+                read_any = true;
+            } else if sparql {
+                let same_folder: Vec<&str> = embedded
+                    .iter()
+                    .filter(|p| p.starts_with(&format!("{name}/")))
+                    .copied()
+                    .collect();
+                let hint = crate::domain::nearest(&path, &same_folder)
+                    .map(|n| format!(" (did you mean {n}?)"))
+                    .unwrap_or_default();
+                return Err(QueriesFolderError(format!(
+                    "{}: a file afford never runs: expected one of {}{hint}",
+                    folder.join(&path).display(),
+                    same_folder.join(", ")
+                )));
+            }
+        }
+    }
+    if !read_any {
+        return Err(QueriesFolderError(format!(
+            "{shown}: no SPARQL file afford reads: expected files laid out like \
+             queries/ (rules/10_object_type_index.ru, voting/votes.rq, ...)"
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

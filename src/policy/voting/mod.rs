@@ -19,7 +19,6 @@ pub use votes::{TermCount, UNDEFINED_ESTIMATE, VoteQuery, VoteRow, ZERO_ESTIMATE
 
 use super::{Choice, Policy, PolicyError, Situation};
 use crate::domain::Grasp;
-use crate::error::Error;
 use crate::store::KnowledgeStore;
 use crate::store::queries::QuerySource;
 use oxigraph::model::NamedNode;
@@ -49,7 +48,7 @@ impl VotingPolicy {
         terms: Terms,
         ties: Ties,
         no_repeat: bool,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, PolicyError> {
         Ok(VotingPolicy {
             votes: VoteQuery::new(queries, terms)?,
             ties,
@@ -69,7 +68,7 @@ impl VotingPolicy {
         store: &KnowledgeStore,
         shape: &NamedNode,
         size: &NamedNode,
-    ) -> Result<Vec<VoteRow>, Error> {
+    ) -> Result<Vec<VoteRow>, PolicyError> {
         self.votes.read(store, shape, size)
     }
 
@@ -79,7 +78,7 @@ impl VotingPolicy {
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Explanation, Error> {
+    ) -> Result<Explanation, PolicyError> {
         let object = situation.object;
         let votes = self.votes(situation.store, &object.shape, &object.size)?;
         let decision = decide(
@@ -158,7 +157,7 @@ pub fn decide(
     no_repeat: bool,
     tried: &[Grasp],
     rng: &mut StdRng,
-) -> Result<Decision, Error> {
+) -> Result<Decision, PolicyError> {
     let untried: Vec<&VoteRow> = rows
         .iter()
         .filter(|row| !no_repeat || !tried.contains(&row.grasp))
@@ -232,7 +231,11 @@ impl Policy for VotingPolicy {
         }
     }
 
-    fn choose(&mut self, situation: &Situation<'_>, rng: &mut StdRng) -> Result<Choice, Error> {
+    fn choose(
+        &mut self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Choice, PolicyError> {
         Ok(self.explain(situation, rng)?.choice())
     }
 }

@@ -4,7 +4,7 @@
 
 use super::terms::Terms;
 use crate::domain::Grasp;
-use crate::error::Error;
+use crate::policy::PolicyError;
 use crate::policy::evidence::{GraspRow, rows_about, rows_by_grasp};
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query, StoreError};
@@ -90,7 +90,7 @@ pub struct VoteQuery {
 
 impl VoteQuery {
     /// The reader with queries/voting/votes.rq.
-    pub fn new(queries: &QuerySource, terms: Terms) -> Result<Self, Error> {
+    pub fn new(queries: &QuerySource, terms: Terms) -> Result<Self, PolicyError> {
         Ok(VoteQuery {
             query: queries.query("voting/votes.rq")?,
             terms,
@@ -104,7 +104,7 @@ impl VoteQuery {
         store: &KnowledgeStore,
         shape: &NamedNode,
         size: &NamedNode,
-    ) -> Result<Vec<VoteRow>, Error> {
+    ) -> Result<Vec<VoteRow>, PolicyError> {
         let flag = |used: bool| Term::from(Literal::from(used));
         let rows = rows_about(
             store,
@@ -118,7 +118,7 @@ impl VoteQuery {
                 ("useShSz", flag(self.terms.shsz)),
             ],
         )?;
-        rows_from_solutions(&self.query.source_name, &rows).map_err(Error::from)
+        rows_from_solutions(&self.query.source_name, &rows).map_err(PolicyError::from)
     }
 }
 

@@ -1,29 +1,14 @@
-//! The worlds an experiment's attempts happen in: the nominal one, where each grasp on each object
-//! has the one outcome the simulator gave, and an uncertain one, where each attempt is one of K
-//! noisy episodes (the object a little off where the hand aims, turned, its friction off).
+//! The uncertain world: noise levels, and for each object and grasp K noisy episodes (the object
+//! a little off where the hand aims, turned, its friction off), one of which each attempt meets.
 
-use super::{OutcomeTable, trial_seed};
+use super::{World, WorldError};
 use crate::catalogue::Catalogue;
-use crate::domain::{Grasp, Outcome};
-use crate::error::Error;
+use crate::domain::{Grasp, Outcome, derive_seed};
+use crate::setting::{BadValue, Setting};
 use crate::simulation::{self, EpisodeConfig, Noise};
 use rand::prelude::*;
 use rand::rngs::StdRng;
 use rayon::prelude::*;
-
-/// Where an attempt's outcome comes from.
-pub trait World: Sync {
-    /// The outcome of one attempt of `grasp` on catalogue object `object`. A world may draw from
-    /// `rng`, the world's own stream for this attempt (`experiment::attempt_stream`), never the
-    /// policy's; the nominal one draws nothing.
-    fn outcome(&self, object: usize, grasp: Grasp, rng: &mut StdRng) -> Outcome;
-}
-
-impl World for OutcomeTable {
-    fn outcome(&self, object: usize, grasp: Grasp, _rng: &mut StdRng) -> Outcome {
-        self.outcomes[object][grasp.index()]
-    }
-}
 
 /// The highest noise level `--noise` accepts.
 pub const MAX_NOISE_LEVEL: u8 = 3;
@@ -31,7 +16,7 @@ pub const MAX_NOISE_LEVEL: u8 = 3;
 /// The noise of a level, as standard deviations: level L is L × (5 mm of position in x and y, 5° of
 /// yaw, 10 % of friction). Level 1 is what a good table-top vision pipeline leaves; level 3
 /// (15 mm, 15°, 30 %) is a poor one, and already more than the pads' 15 mm pre-shape margin.
-pub fn noise_level(level: u8) -> Result<Noise, Error> {
+pub fn noise_level(level: u8) -> Result<Noise, BadValue> {
     if level > MAX_NOISE_LEVEL {
         return Err(noise_refused(&level.to_string()));
     }
@@ -43,16 +28,16 @@ pub fn noise_level(level: u8) -> Result<Noise, Error> {
     })
 }
 
-fn noise_refused(value: &str) -> Error {
-    Error::BadValue {
-        setting: crate::error::Setting::NoiseLevel,
+fn noise_refused(value: &str) -> BadValue {
+    BadValue {
+        setting: Setting::NoiseLevel,
         value: value.to_owned(),
         expected: format!("a level from 0 (nominal) to {MAX_NOISE_LEVEL}"),
     }
 }
 
 /// A noise level as text (a `--noise` argument): a level from 0 to [`MAX_NOISE_LEVEL`].
-pub fn parse_noise_level(text: &str) -> Result<u8, Error> {
+pub fn parse_noise_level(text: &str) -> Result<u8, BadValue> {
     text.trim()
         .parse::<u8>()
         .ok()
@@ -67,7 +52,7 @@ pub const DEFAULT_EPISODES: usize = 8;
 /// of episode `k` (splitmix64 of the pair) through the simulator's per-episode derivation, so the
 /// K episodes of one cell are independent and none depends on scheduling.
 pub fn bank_episode_seed(seed: u64, object: usize, grasp: Grasp, k: usize) -> u64 {
-    simulation::episode_seed(trial_seed(seed, k as u64), object, grasp)
+    simulation::episode_seed(derive_seed(seed, k as u64), object, grasp)
 }
 
 /// The uncertain world: for each object and grasp, K noisy episodes; an attempt is one of them,
@@ -91,7 +76,7 @@ impl EpisodeBank {
         noise: Noise,
         seed: u64,
         episodes: usize,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, WorldError> {
         Self::simulate_with(catalogue, base, noise, (seed, episodes), &|| {})
     }
 
@@ -103,13 +88,14 @@ impl EpisodeBank {
         noise: Noise,
         (seed, episodes): (u64, usize),
         progress: &(dyn Fn() + Sync),
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, WorldError> {
         if episodes == 0 {
-            return Err(Error::BadValue {
-                setting: crate::error::Setting::Episodes,
+            return Err(BadValue {
+                setting: Setting::Episodes,
                 value: episodes.to_string(),
                 expected: "at least 1".to_owned(),
-            });
+            }
+            .into());
         }
         let models = catalogue
             .objects
@@ -180,6 +166,7 @@ impl World for EpisodeBank {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::world::OutcomeTable;
     use crate::catalogue::{Catalogue, CatalogueObject};
     use crate::dataset::Dataset;
     use rand::SeedableRng;
