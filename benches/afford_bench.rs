@@ -238,6 +238,7 @@ fn main() {
                 options: PolicyOptions::default(),
             };
             let config = ExperimentConfig {
+                keep_first_trial: false,
                 trials,
                 seed: 1,
                 cap: 64,

@@ -27,7 +27,33 @@ pub enum Approach {
 }
 
 impl Approach {
-    /// The command-line name.
+    /// Every approach, in the order the help lists them.
+    pub const ALL: [Approach; 6] = [
+        Approach::Ontology,
+        Approach::Voting,
+        Approach::Random,
+        Approach::Oracle,
+        Approach::Hybrid,
+        Approach::Thompson,
+    ];
+
+    /// What the approach does, in a line (the help of `--approach`).
+    pub fn summary(self) -> &'static str {
+        match self {
+            Approach::Ontology => "Approach II: the ontology (paper, Section III)",
+            Approach::Voting => "Approach I: the voting function (paper, Section II)",
+            Approach::Random => "Random without replacement",
+            Approach::Oracle => "Always a successful grasp (the floor)",
+            Approach::Hybrid => {
+                "Rules while evidence is thin, V of Eq. 1 once it is not, with failure diagnosis"
+            }
+            Approach::Thompson => {
+                "Thompson sampling over Beta posteriors pooled across shape and size"
+            }
+        }
+    }
+
+    /// The name users type.
     pub fn name(self) -> &'static str {
         match self {
             Approach::Ontology => "ontology",
@@ -37,6 +63,19 @@ impl Approach {
             Approach::Hybrid => "hybrid",
             Approach::Thompson => "thompson",
         }
+    }
+}
+
+impl std::str::FromStr for Approach {
+    type Err = crate::domain::UnknownName;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        Approach::ALL
+            .into_iter()
+            .find(|a| a.name() == text)
+            .ok_or_else(|| {
+                crate::domain::UnknownName::new("approach", text, Approach::ALL.map(Approach::name))
+            })
     }
 }
 

@@ -178,8 +178,10 @@ fn import_graph(root: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let files = library_files(&src);
     let modules: BTreeSet<String> = files.iter().map(|(m, _, _)| m.clone()).collect();
     let renamed = reexports(&std::fs::read_to_string(src.join("lib.rs")).unwrap());
-    let mut graph: BTreeMap<String, BTreeSet<String>> =
-        modules.iter().map(|m| (m.clone(), BTreeSet::new())).collect();
+    let mut graph: BTreeMap<String, BTreeSet<String>> = modules
+        .iter()
+        .map(|m| (m.clone(), BTreeSet::new()))
+        .collect();
     for (module, path_in_crate, file) in &files {
         let text = without_tests(&std::fs::read_to_string(file).unwrap());
         for root in named_roots(&text, path_in_crate) {
@@ -274,7 +276,9 @@ fn the_import_reader_sees_inline_grouped_super_and_reexported_paths() {
     let top = named_roots("super::d::h();", &["m".to_owned()]);
     assert_eq!(top.into_iter().collect::<Vec<_>>(), ["d"]);
     assert_eq!(
-        reexports("pub use error::Error;\n").get("Error").map(String::as_str),
+        reexports("pub use error::Error;\n")
+            .get("Error")
+            .map(String::as_str),
         Some("error")
     );
 }

@@ -1,5 +1,6 @@
 //! The command line, as clap types only (each variant's doc comment is its help text).
 
+use afford::approach::Approach;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -128,11 +129,11 @@ pub enum Command {
         /// The approach, or several separated by commas (ontology,voting): one curve each.
         #[arg(
             long = "approach",
-            value_enum,
             value_delimiter = ',',
-            default_value = "ontology"
+            default_value = "ontology",
+            value_parser = approach_parser()
         )]
-        approaches: Vec<ApproachArg>,
+        approaches: Vec<Approach>,
         #[command(flatten)]
         protocol: ProtocolArgs,
         #[command(flatten)]
@@ -541,21 +542,14 @@ pub struct HybridArgs {
     pub no_diagnosis: bool,
 }
 
-/// Approaches for `experiment`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ApproachArg {
-    /// Approach II: the ontology (paper, Section III).
-    Ontology,
-    /// Approach I: the voting function (paper, Section II).
-    Voting,
-    /// Random without replacement.
-    Random,
-    /// Always a successful grasp (the floor).
-    Oracle,
-    /// Rules while evidence is thin, V of Eq. 1 once it is not, with failure diagnosis.
-    Hybrid,
-    /// Thompson sampling over Beta posteriors pooled across shape and size.
-    Thompson,
+/// `--approach`: the library's approaches, each with its summary as its help.
+fn approach_parser() -> impl clap::builder::TypedValueParser<Value = Approach> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(Approach::ALL.map(|a| PossibleValue::new(a.name()).help(a.summary())))
+        .map(|name| {
+            name.parse::<Approach>()
+                .expect("clap accepts only the approaches' names")
+        })
 }
 
 /// The approaches `explain` can explain (the others reason about nothing a user could change).

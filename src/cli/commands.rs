@@ -1,7 +1,7 @@
 //! The simulation and experiment commands.
 
 use super::args::{
-    ApproachArg, HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
+    HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
 };
 use super::outputs::{
     chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
@@ -19,7 +19,7 @@ use afford::catalogues::CatalogueChoice;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
 use afford::experiment::runner::RunnerFactory;
-use afford::experiment::{self, ExperimentConfig, TrialRunner};
+use afford::experiment::{self, ExperimentConfig};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
 use afford::policy::voting::{Terms, Ties};
@@ -190,7 +190,7 @@ pub fn dataset(
 }
 
 pub struct ExperimentArgs {
-    pub approaches: Vec<ApproachArg>,
+    pub approaches: Vec<Approach>,
     pub trials: usize,
     pub seed: u64,
     pub cap: usize,
@@ -222,17 +222,6 @@ enum Comparison {
     Transfer(Transfer),
     /// A fleet's lines against one robot alone.
     Fleet(String),
-}
-
-pub(super) fn approach_of(arg: ApproachArg) -> Approach {
-    match arg {
-        ApproachArg::Ontology => Approach::Ontology,
-        ApproachArg::Voting => Approach::Voting,
-        ApproachArg::Random => Approach::Random,
-        ApproachArg::Oracle => Approach::Oracle,
-        ApproachArg::Thompson => Approach::Thompson,
-        ApproachArg::Hybrid => Approach::Hybrid,
-    }
 }
 
 pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, Error> {
@@ -389,6 +378,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         visits,
     } = experiment_world(&args, &session, level)?;
     let config = ExperimentConfig {
+        keep_first_trial: args.save_kb.is_some() || args.save_inferred.is_some(),
         trials: args.trials,
         seed: args.seed,
         cap: args.cap,
@@ -402,8 +392,8 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     };
     let mut curves = Vec::new();
     let mut summaries = Vec::new();
-    for (index, approach_arg) in args.approaches.iter().enumerate() {
-        let approach = approach_of(*approach_arg);
+    let mut first_trials = Vec::new();
+    for (index, &approach) in args.approaches.iter().enumerate() {
         let factory = factory(approach);
         let remote = remotes.get(index).cloned().flatten();
         let make_runner = || match &remote {
@@ -454,6 +444,8 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         })?;
         bar.finish_and_clear();
         let elapsed = started.elapsed();
+        let mut result = result;
+        first_trials.push(result.first_trial.take());
         if args.format == ReportFormat::Table {
             let world = match visits.outcomes {
                 experiment::Outcomes::Table(_) => visits.describe(),
@@ -524,33 +516,16 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         let axis = afford::report::XAxis::positions();
         outputs.push((path, chart_bytes(path, &title, &axis, &series)?));
     }
-    if args.save_kb.is_some() || args.save_inferred.is_some() {
-        for (index, approach_arg) in args.approaches.iter().enumerate() {
-            // Replay the first trial of the approach into a fresh store: one whole trial.
-            let mut runner: TrialRunner = factory(approach_of(*approach_arg)).runner()?;
-            let order = if transfer {
-                protocol.orders(1, args.seed).remove(0)
-            } else {
-                experiment::orders(visits.perceived.len(), 1, args.seed).remove(0)
-            };
-            runner.run(
-                &visits.perceived,
-                visits.world(),
-                &order,
-                args.cap,
-                (args.seed, 0),
-            )?;
-            if let Some(path) = kb_files.get(index) {
-                let run = super::setup::run_record(&args, &hand, level, started);
-                super::trust::record_evidence(&runner.store, &session.queries, &run)?;
-                outputs.push((
-                    path,
-                    knowledge_bytes(&runner.store, path, &session.documents)?,
-                ));
-            }
-            if let Some(path) = inferred_files.get(index) {
-                outputs.push((path, inferred_bytes(&runner.store, path)?));
-            }
+    // Each approach's first trial, kept as it ended: one whole trial, not learned again.
+    for (index, store) in first_trials.into_iter().enumerate() {
+        let Some(store) = store else { continue };
+        if let Some(path) = kb_files.get(index) {
+            let run = super::setup::run_record(&args, &hand, level, started);
+            super::trust::record_evidence(&store, &session.queries, &run)?;
+            outputs.push((path, knowledge_bytes(&store, path, &session.documents)?));
+        }
+        if let Some(path) = inferred_files.get(index) {
+            outputs.push((path, inferred_bytes(&store, path)?));
         }
     }
     Ok(write_outputs(&outputs)?)

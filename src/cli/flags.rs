@@ -2,8 +2,9 @@
 //! that clap's `requires` cannot state: a flag that would change nothing is refused, and a flag
 //! of one approach among several applies to that approach alone and says so.
 
-use super::args::{ApproachArg, Command, ExplainApproach};
+use super::args::{Command, ExplainApproach};
 use super::error::CliError;
+use afford::approach::Approach;
 use clap::ArgMatches;
 use clap::parser::ValueSource;
 
@@ -38,30 +39,19 @@ impl Given {
 }
 
 /// The approaches an approach's own flag applies to: (clap id, flag, approaches using it).
-const APPROACH_FLAGS: [(&str, &str, &[ApproachArg]); 6] = [
-    ("literal", "--literal", &[ApproachArg::Ontology]),
-    ("terms", "--terms", &[ApproachArg::Voting]),
-    ("ties", "--ties", &[ApproachArg::Voting]),
-    ("no_repeat", "--no-repeat", &[ApproachArg::Voting]),
-    ("switch", "--switch", &[ApproachArg::Hybrid]),
-    ("no_diagnosis", "--no-diagnosis", &[ApproachArg::Hybrid]),
+const APPROACH_FLAGS: [(&str, &str, &[Approach]); 6] = [
+    ("literal", "--literal", &[Approach::Ontology]),
+    ("terms", "--terms", &[Approach::Voting]),
+    ("ties", "--ties", &[Approach::Voting]),
+    ("no_repeat", "--no-repeat", &[Approach::Voting]),
+    ("switch", "--switch", &[Approach::Hybrid]),
+    ("no_diagnosis", "--no-diagnosis", &[Approach::Hybrid]),
 ];
 
-fn name(approach: ApproachArg) -> &'static str {
-    match approach {
-        ApproachArg::Ontology => "ontology",
-        ApproachArg::Voting => "voting",
-        ApproachArg::Random => "random",
-        ApproachArg::Oracle => "oracle",
-        ApproachArg::Hybrid => "hybrid",
-        ApproachArg::Thompson => "thompson",
-    }
-}
-
-fn names(approaches: &[ApproachArg]) -> String {
+fn names(approaches: &[Approach]) -> String {
     approaches
         .iter()
-        .map(|a| name(*a))
+        .map(|a| a.name())
         .collect::<Vec<_>>()
         .join(",")
 }
@@ -78,7 +68,7 @@ pub fn check(command: &Command, given: &Given) -> Result<Vec<String>, CliError> 
                 if !given.has(id) {
                     continue;
                 }
-                let run: Vec<ApproachArg> = approaches
+                let run: Vec<Approach> = approaches
                     .iter()
                     .copied()
                     .filter(|a| users.contains(a))
@@ -93,7 +83,7 @@ pub fn check(command: &Command, given: &Given) -> Result<Vec<String>, CliError> 
                     });
                 }
                 if run.len() < approaches.len() {
-                    let others: Vec<ApproachArg> = approaches
+                    let others: Vec<Approach> = approaches
                         .iter()
                         .copied()
                         .filter(|a| !users.contains(a))

@@ -2,7 +2,7 @@
 //! visits; saved with `--save-kb` and continued with `--data`.
 
 use super::args::{Inputs, ReportFormat};
-use super::commands::{ExperimentArgs, approach_of, progress_bar};
+use super::commands::{ExperimentArgs, progress_bar};
 use super::outputs::{chart_bytes, inferred_bytes, knowledge_bytes, write_outputs};
 use super::setup::{
     ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
@@ -93,7 +93,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             documents: &session.documents,
             queries: &session.queries,
             oracle: &visits.oracle,
-            approach: approach_of(*approach_arg),
+            approach: *approach_arg,
             options: options.clone(),
         };
         let remote = remotes.get(index).cloned().flatten();

@@ -190,6 +190,8 @@ pub(super) fn fleet(
     )?;
     let mut result = afford::experiment::ExperimentResult::from(fleet);
     result.policy = format!("{}-fleet{robots}", lone.policy);
+    // A saved knowledge base is the lone robot's first trial, as in memory.
+    result.first_trial = lone.first_trial;
     let mut lines = format!(
         "{robots} robots learning into one graph per trial, beside the lone robot (in memory):\n\
          position  fleet_mean  lone_mean\n"

@@ -1,8 +1,7 @@
 //! What both protocols of `experiment` check and build before any work: the counts and noise
 //! level, the output files, the server's runs and the world.
 
-use super::args::ApproachArg;
-use super::commands::{ExperimentArgs, approach_of, hand_config, policy_options};
+use super::commands::{ExperimentArgs, hand_config, policy_options};
 use super::outputs::{check_graph_output, check_outputs, is_stdout, per_approach};
 use super::{CliError, worlds};
 use afford::approach::PolicyOptions;
@@ -41,7 +40,7 @@ pub(super) fn experiment_files(args: &ExperimentArgs) -> Result<ExperimentFiles,
             .flat_map(|p| {
                 args.approaches
                     .iter()
-                    .map(move |a| per_approach(p, approach_of(*a).name(), several))
+                    .map(move |a| per_approach(p, a.name(), several))
             })
             .collect()
     };
@@ -126,11 +125,7 @@ pub(super) fn approach_runs(
     session: &Session,
 ) -> Result<Vec<Option<RemoteRun>>, CliError> {
     let remote = super::server::open_run(&args.server, args.run_id.as_deref(), session)?;
-    let names: Vec<&str> = args
-        .approaches
-        .iter()
-        .map(|a: &ApproachArg| approach_of(*a).name())
-        .collect();
+    let names: Vec<&str> = args.approaches.iter().map(|a| a.name()).collect();
     Ok(super::server::runs(remote.as_ref(), &names, session)?)
 }
 

@@ -39,6 +39,9 @@ pub struct ExperimentConfig {
     pub seed: u64,
     /// Attempts after which a visit ends without success (a capped visit counts as the cap).
     pub cap: usize,
+    /// Keep the store of trial 0 as it ended (`ExperimentResult::first_trial`): what a saved
+    /// knowledge base holds, kept rather than learned again.
+    pub keep_first_trial: bool,
 }
 
 /// What one trial recorded.
@@ -105,6 +108,8 @@ pub struct ExperimentResult {
     pub curve: Curve,
     /// Where the attempts' time went (varies run to run; not part of the results).
     pub timings: AttemptTimings,
+    /// The store as trial 0 ended, when the configuration asked to keep it.
+    pub first_trial: Option<KnowledgeStore>,
 }
 
 /// Mixed into the master seed for the worlds' streams, so they are apart from the policies'.
@@ -187,6 +192,16 @@ impl TrialRunner<'_> {
         self.store.set_trial(trial);
         self.timings.setup += started.elapsed();
         self.visit_order(perceived, world, order, cap, (seed, trial))
+    }
+
+    /// The store as the last trial left it, for the caller to keep: the runner goes on with a
+    /// fresh one (its next trial would reset it anyway).
+    pub fn take_store(&mut self) -> Result<KnowledgeStore, Error> {
+        let next = match &self.fresh_store {
+            Some(fresh) => fresh()?,
+            None => KnowledgeStore::new(),
+        };
+        Ok(std::mem::replace(&mut self.store, next))
     }
 
     /// Visit the objects of `order` with whatever knowledge the store holds, resetting nothing
@@ -326,7 +341,8 @@ where
     }
     let orders = protocol.orders(config.trials, config.seed);
     let name = make_runner()?.policy.name();
-    let trials: Vec<(TrialRecord, AttemptTimings)> = orders
+    type Done = (TrialRecord, AttemptTimings, Option<KnowledgeStore>);
+    let trials: Vec<Done> = orders
         .par_iter()
         .enumerate()
         .map_init(
@@ -343,15 +359,22 @@ where
                     (config.seed, index as u64),
                 )?;
                 progress();
-                Ok((record, std::mem::take(&mut runner.timings)))
+                let kept = if config.keep_first_trial && index == 0 {
+                    Some(runner.take_store()?)
+                } else {
+                    None
+                };
+                Ok((record, std::mem::take(&mut runner.timings), kept))
             },
         )
         .collect::<Result<_, Error>>()?;
     let mut timings = AttemptTimings::default();
+    let mut first_trial = None;
     let trials: Vec<TrialRecord> = trials
         .into_iter()
-        .map(|(record, time)| {
+        .map(|(record, time, kept)| {
             timings += time;
+            first_trial = first_trial.take().or(kept);
             record
         })
         .collect();
@@ -361,5 +384,6 @@ where
         trials,
         curve,
         timings,
+        first_trial,
     })
 }

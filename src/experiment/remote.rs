@@ -272,6 +272,7 @@ impl From<FleetResult> for ExperimentResult {
             trials: fleet.trials.into_iter().flatten().collect(),
             curve: fleet.curve,
             timings: fleet.timings,
+            first_trial: None,
         }
     }
 }

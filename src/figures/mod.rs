@@ -184,6 +184,7 @@ impl Context<'_> {
             options: spec.options.clone(),
         };
         let config = ExperimentConfig {
+            keep_first_trial: false,
             trials,
             seed: self.seed,
             cap: self.cap,

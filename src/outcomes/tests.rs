@@ -1,8 +1,8 @@
 use super::*;
 use crate::session::Session;
 use crate::world::World;
-use rand::{RngExt, SeedableRng};
 use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
 
 fn names() -> ValueNames {
     let session = Session::open(&Default::default()).unwrap();

@@ -328,6 +328,14 @@ pub struct KnowledgeStore {
     remote: Option<std::sync::Arc<remote::publish::Remote>>,
 }
 
+impl std::fmt::Debug for KnowledgeStore {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KnowledgeStore")
+            .field("linked", &self.remote.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
 impl Default for KnowledgeStore {
     fn default() -> Self {
         Self::new()

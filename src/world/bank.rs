@@ -166,9 +166,9 @@ impl World for EpisodeBank {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::OutcomeTable;
     use crate::catalogue::{Catalogue, CatalogueObject};
     use crate::dataset::Dataset;
+    use crate::world::OutcomeTable;
     use rand::SeedableRng;
 
     /// Two objects of the shipped catalogue (a small bottle and a small box) keep the tests quick.
