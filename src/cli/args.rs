@@ -125,76 +125,7 @@ pub enum Command {
         inputs: Inputs,
     },
     /// The paper's protocol: one learning curve of one approach.
-    Experiment {
-        /// The approach, or several separated by commas (ontology,voting): one curve each.
-        #[arg(
-            long = "approach",
-            value_delimiter = ',',
-            default_value = "ontology",
-            value_parser = approach_parser()
-        )]
-        approaches: Vec<Approach>,
-        #[command(flatten)]
-        protocol: ProtocolArgs,
-        #[command(flatten)]
-        lifelong: LifelongArgs,
-        #[command(flatten)]
-        visit: VisitArgs,
-        /// Worker threads (results do not depend on it).
-        #[arg(long, allow_negative_numbers = true, value_parser = whole_usize)]
-        threads: Option<usize>,
-        /// Ontology approach: read the paper literally and repeat grasps that failed.
-        #[arg(long)]
-        literal: bool,
-        #[command(flatten)]
-        voting: VotingArgs,
-        #[command(flatten)]
-        hybrid: HybridArgs,
-        #[command(flatten)]
-        noise: NoiseArgs,
-        /// An outcome table (Table I, shape,size,region,force,outcome, or a dataset CSV) to use
-        /// as the world instead of the simulator.
-        #[arg(long, value_name = "FILE.csv")]
-        outcomes: Option<PathBuf>,
-        #[command(flatten)]
-        hand: HandArgs,
-        /// Write the curves as CSV, or as JSON with each approach's results for a .json file
-        /// (`-`: CSV on standard output).
-        #[arg(short = 'o', long, value_name = "FILE.csv")]
-        out: Option<PathBuf>,
-        /// Draw the curves (lifelong: the windows) as a chart, SVG or PNG by extension.
-        #[arg(long, value_name = "FILE.svg|FILE.png")]
-        chart: Option<PathBuf>,
-        /// Save the learned knowledge of the first trial (lifelong: of the lifetime) as Turtle
-        /// importing the ontologies it was learned with (.nt N-Triples, .owl RDF/XML); with
-        /// several approaches one file each (kb.ttl → kb-voting.ttl).
-        #[arg(long, value_name = "FILE.ttl")]
-        save_kb: Option<PathBuf>,
-        /// Save what the rules inferred during that trial, the graph the policies read (Turtle;
-        /// .nt N-Triples, .owl RDF/XML); with several approaches one file each.
-        #[arg(long, value_name = "FILE.ttl")]
-        save_inferred: Option<PathBuf>,
-        /// Write each approach's results as JSON: the mean over positions 2 to the last, the
-        /// capped visits and, for a transfer, the test block after and alone and which is better
-        /// (`-`: standard output).
-        #[arg(long, value_name = "FILE.json")]
-        summary: Option<PathBuf>,
-        /// How to print the curves.
-        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
-        format: ReportFormat,
-        #[command(flatten)]
-        server: EndpointArgs,
-        /// With --endpoint: the run's identifier in its graphs' and learned IRIs (default: the
-        /// start time and process id), letters, digits, '-' and '_'.
-        #[arg(long, value_name = "ID", requires = "endpoint")]
-        run_id: Option<String>,
-        /// With --endpoint: this many robots learn at once into one shared graph per trial, each
-        /// its own trial stream (robot 1's is the lone robot's); the curve is over all of them.
-        #[arg(long, value_name = "N", requires = "endpoint", value_parser = at_least_one)]
-        robots: Option<usize>,
-        #[command(flatten)]
-        inputs: Inputs,
-    },
+    Experiment(ExperimentArgs),
     /// Load a saved knowledge base into a SPARQL server (Graph Store Protocol): the ontology and
     /// what it entails in their graphs, the knowledge and what the rules infer from it added to
     /// the learned and inferred graphs (nothing on the server is deleted but the ontology's).
@@ -540,6 +471,82 @@ pub struct HybridArgs {
     /// Hybrid: ignore the failure diagnosis (rule 70_diagnosis).
     #[arg(long)]
     pub no_diagnosis: bool,
+}
+
+/// `afford experiment`'s flags: every flag once, read where it is used.
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    /// The approach, or several separated by commas (ontology,voting): one curve each.
+    #[arg(
+        long = "approach",
+        value_delimiter = ',',
+        default_value = "ontology",
+        value_parser = approach_parser()
+    )]
+    pub approaches: Vec<Approach>,
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+    #[command(flatten)]
+    pub lifelong: LifelongArgs,
+    #[command(flatten)]
+    pub visit: VisitArgs,
+    /// Worker threads (results do not depend on it).
+    #[arg(long, allow_negative_numbers = true, value_parser = whole_usize)]
+    pub threads: Option<usize>,
+    /// Ontology approach: read the paper literally and repeat grasps that failed.
+    #[arg(long)]
+    pub literal: bool,
+    #[command(flatten)]
+    pub voting: VotingArgs,
+    #[command(flatten)]
+    pub hybrid: HybridArgs,
+    #[command(flatten)]
+    pub noise: NoiseArgs,
+    /// An outcome table (Table I, shape,size,region,force,outcome, or a dataset CSV) to use
+    /// as the world instead of the simulator.
+    #[arg(long, value_name = "FILE.csv")]
+    pub outcomes: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: HandArgs,
+    /// Write the curves as CSV, or as JSON with each approach's results for a .json file
+    /// (`-`: CSV on standard output).
+    #[arg(short = 'o', long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Draw the curves (lifelong: the windows) as a chart, SVG or PNG by extension.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub chart: Option<PathBuf>,
+    /// Save the learned knowledge of the first trial (lifelong: of the lifetime) as Turtle
+    /// importing the ontologies it was learned with (.nt N-Triples, .owl RDF/XML); with
+    /// several approaches one file each (kb.ttl → kb-voting.ttl).
+    #[arg(long, value_name = "FILE.ttl")]
+    pub save_kb: Option<PathBuf>,
+    /// Save what the rules inferred during that trial, the graph the policies read (Turtle;
+    /// .nt N-Triples, .owl RDF/XML); with several approaches one file each.
+    #[arg(long, value_name = "FILE.ttl")]
+    pub save_inferred: Option<PathBuf>,
+    /// Write each approach's results as JSON: the mean over positions 2 to the last, the
+    /// capped visits and, for a transfer, the test block after and alone and which is better
+    /// (`-`: standard output).
+    #[arg(long, value_name = "FILE.json")]
+    pub summary: Option<PathBuf>,
+    /// How to print the curves.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+    pub format: ReportFormat,
+    #[command(flatten)]
+    pub server: EndpointArgs,
+    /// With --endpoint: the run's identifier in its graphs' and learned IRIs (default: the
+    /// start time and process id), letters, digits, '-' and '_'.
+    #[arg(long, value_name = "ID", requires = "endpoint")]
+    pub run_id: Option<String>,
+    /// With --endpoint: this many robots learn at once into one shared graph per trial, each
+    /// its own trial stream (robot 1's is the lone robot's); the curve is over all of them.
+    #[arg(long, value_name = "N", requires = "endpoint", value_parser = at_least_one)]
+    pub robots: Option<usize>,
+    #[command(flatten)]
+    pub inputs: Inputs,
+    /// Print the developer's figures (time per attempt by stage): the global `--verbose`.
+    #[arg(skip)]
+    pub verbose: bool,
 }
 
 /// `--approach`: the library's approaches, each with its summary as its help.

@@ -1,8 +1,6 @@
 //! The simulation and experiment commands.
 
-use super::args::{
-    HybridArgs, Inputs, NoiseArgs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
-};
+use super::args::{ExperimentArgs, Inputs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs};
 use super::outputs::{
     chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
     knowledge_bytes, write_outputs,
@@ -14,8 +12,7 @@ use super::setup::{
 };
 use super::{CliError, options, print, report, worlds};
 use afford::Error;
-use afford::approach::{Approach, PolicyOptions};
-use afford::catalogues::CatalogueChoice;
+use afford::approach::PolicyOptions;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
 use afford::experiment::runner::RunnerFactory;
@@ -27,7 +24,7 @@ use afford::session::SessionOptions;
 use afford::simulation::{EpisodeConfig, Noise};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
     EpisodeConfig {
@@ -189,33 +186,6 @@ pub fn dataset(
     Ok(write_outputs(&outputs)?)
 }
 
-pub struct ExperimentArgs {
-    pub approaches: Vec<Approach>,
-    pub trials: usize,
-    pub seed: u64,
-    pub cap: usize,
-    pub visit: Vec<CatalogueChoice>,
-    pub threads: Option<usize>,
-    pub literal: bool,
-    pub voting: VotingArgs,
-    pub hybrid: HybridArgs,
-    pub noise: NoiseArgs,
-    pub outcomes: Option<PathBuf>,
-    pub hand: Option<String>,
-    pub out: Option<PathBuf>,
-    pub chart: Option<PathBuf>,
-    pub save_kb: Option<PathBuf>,
-    pub save_inferred: Option<PathBuf>,
-    pub summary: Option<PathBuf>,
-    pub format: ReportFormat,
-    pub server: super::args::EndpointArgs,
-    pub run_id: Option<String>,
-    pub robots: Option<usize>,
-    /// Print the developer's figures (time per attempt by stage).
-    pub verbose: bool,
-    pub lifelong: super::args::LifelongArgs,
-}
-
 /// What a run compares its curve with, printed under it.
 enum Comparison {
     /// A transfer's test block after training and alone.
@@ -331,9 +301,10 @@ pub fn figures(
     Ok(())
 }
 
-pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
+pub fn experiment(args: ExperimentArgs) -> Result<(), CliError> {
+    let inputs = &args.inputs;
     if args.lifelong.protocol == super::args::ProtocolArg::Lifelong {
-        return super::lifelong::experiment(args, inputs);
+        return super::lifelong::experiment(args);
     }
     if args.lifelong.window.is_some() {
         return Err(CliError::LifelongOnly { flag: "--window" });
@@ -350,7 +321,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     } = experiment_files(&args)?;
     let started = afford::evidence::start_time()?;
     let session = super::open(&SessionOptions {
-        visit: args.visit.clone(),
+        visit: super::visit::visit_choices(&args.visit),
         ..options(inputs, &[])
     })?;
     // One block per chosen catalogue: the lab's alone by default, train then test for a transfer.
@@ -379,9 +350,9 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     } = experiment_world(&args, &session, level)?;
     let config = ExperimentConfig {
         keep_first_trial: args.save_kb.is_some() || args.save_inferred.is_some(),
-        trials: args.trials,
-        seed: args.seed,
-        cap: args.cap,
+        trials: args.protocol.trials,
+        seed: args.protocol.seed,
+        cap: args.protocol.cap,
     };
     let factory = |approach| RunnerFactory {
         documents: &session.documents,
@@ -407,7 +378,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             1
         };
         let mut lone = None;
-        let bar = progress_bar(args.trials * runs, approach.name());
+        let bar = progress_bar(args.protocol.trials * runs, approach.name());
         let started = std::time::Instant::now();
         let (result, comparison) = pool.install(|| {
             let progress = || bar.inc(1);
@@ -462,9 +433,9 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         }
         let summary = |approach: &str, transfer| Summary {
             approach: approach.to_owned(),
-            trials: args.trials,
-            seed: args.seed,
-            cap: args.cap,
+            trials: args.protocol.trials,
+            seed: args.protocol.seed,
+            cap: args.protocol.cap,
             seconds: elapsed.as_secs_f64(),
             transfer,
         };
@@ -512,7 +483,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 curve: curve.clone(),
             })
             .collect();
-        let title = format!("Mean attempts per object position, {} trials", args.trials);
+        let title = format!(
+            "Mean attempts per object position, {} trials",
+            args.protocol.trials
+        );
         let axis = afford::report::XAxis::positions();
         outputs.push((path, chart_bytes(path, &title, &axis, &series)?));
     }

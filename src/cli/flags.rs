@@ -61,9 +61,8 @@ fn names(approaches: &[Approach]) -> String {
 pub fn check(command: &Command, given: &Given) -> Result<Vec<String>, CliError> {
     let mut notes = Vec::new();
     match command {
-        Command::Experiment {
-            approaches, noise, ..
-        } => {
+        Command::Experiment(args) => {
+            let (approaches, noise) = (&args.approaches, &args.noise);
             for (id, flag, users) in APPROACH_FLAGS {
                 if !given.has(id) {
                     continue;

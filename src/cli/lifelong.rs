@@ -1,8 +1,9 @@
 //! `experiment --protocol lifelong`: one knowledge base for the whole run, reported as windows of
 //! visits; saved with `--save-kb` and continued with `--data`.
 
-use super::args::{Inputs, ReportFormat};
-use super::commands::{ExperimentArgs, progress_bar};
+use super::args::ExperimentArgs;
+use super::args::ReportFormat;
+use super::commands::progress_bar;
 use super::outputs::{chart_bytes, inferred_bytes, knowledge_bytes, write_outputs};
 use super::setup::{
     ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
@@ -19,7 +20,8 @@ use std::path::{Path, PathBuf};
 /// Orders of objects in a window when `--window` is not given.
 const ORDERS_PER_WINDOW: usize = 10;
 
-pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError> {
+pub fn experiment(args: ExperimentArgs) -> Result<(), CliError> {
+    let inputs = &args.inputs;
     let level = checked_level(&args)?;
     let keeps_local =
         args.lifelong.data.is_some() || args.save_kb.is_some() || args.save_inferred.is_some();
@@ -46,7 +48,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
     let started = afford::evidence::start_time()?;
     let data: Vec<PathBuf> = args.lifelong.data.iter().cloned().collect();
     let session = super::open(&SessionOptions {
-        visit: args.visit.clone(),
+        visit: super::visit::visit_choices(&args.visit),
         ..options(inputs, &data)
     })?;
     // Where the lifetime resumes, and what it had learned (without what saving it added).
@@ -55,11 +57,11 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
         Some(path) => {
             let position = lifelong::saved_position(&session.store, &session.queries)?
                 .ok_or_else(|| CliError::NoLifetime { path: path.clone() })?;
-            if position.seed != args.seed {
+            if position.seed != args.protocol.seed {
                 return Err(CliError::LifetimeSeed {
                     path: path.clone(),
                     saved: position.seed,
-                    given: args.seed,
+                    given: args.protocol.seed,
                 });
             }
             Some((position, session.store.triples(&[Graph::Learned])?))
@@ -97,10 +99,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             options: options.clone(),
         };
         let remote = remotes.get(index).cloned().flatten();
-        let bar = progress_bar(args.trials, factory.approach.name());
+        let bar = progress_bar(args.protocol.trials, factory.approach.name());
         let progress = || bar.inc(1);
         let clock = std::time::Instant::now();
-        let cap = args.cap;
+        let cap = args.protocol.cap;
         let (lifetimes, runner) = match (&remote, args.robots) {
             (Some(remote), Some(robots)) => {
                 let lifetimes = experiment::remote::run_fleet_lifetimes(
@@ -108,7 +110,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                     &visits.perceived,
                     visits.world(),
                     robots,
-                    (args.seed, args.trials, cap),
+                    (args.protocol.seed, args.protocol.trials, cap),
                     |robot| remote.runner(&factory, Some(robot)),
                     &progress,
                 )?;
@@ -126,7 +128,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                         *position
                     }
                     None => Position {
-                        seed: args.seed,
+                        seed: args.protocol.seed,
                         ..Position::default()
                     },
                 };
@@ -135,7 +137,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                     &protocol,
                     &visits.perceived,
                     visits.world(),
-                    (start, args.trials, cap),
+                    (start, args.protocol.trials, cap),
                     &progress,
                 )?;
                 (vec![lifetime], Some(runner))
@@ -196,7 +198,7 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
             .iter()
             .map(|(label, windows)| afford::report::Series {
                 label: label.clone(),
-                curve: lifelong::windows_curve(windows, args.cap),
+                curve: lifelong::windows_curve(windows, args.protocol.cap),
             })
             .collect();
         let axis = afford::report::XAxis {
@@ -236,8 +238,8 @@ fn lifetime_text(
             1 => String::new(),
             n => format!(", each of {n} robots"),
         },
-        args.seed,
-        args.cap,
+        args.protocol.seed,
+        args.protocol.cap,
     );
     out += "first_visit  last_visit  mean_attempts  ci95_low  ci95_high  cap_hits\n";
     for w in windows {

@@ -180,14 +180,14 @@ pub fn curves_json(results: &[(Summary, &Curve)]) -> String {
 
 /// One approach's curve as text: the header, a line per position, the timings and the summary.
 pub fn curve_text(
-    args: &super::commands::ExperimentArgs,
+    args: &super::args::ExperimentArgs,
     result: &afford::experiment::ExperimentResult,
     world: &str,
     elapsed: std::time::Duration,
 ) -> String {
     let mut out = format!(
         "approach {} · {} trials · seed {} · cap {} · world: {world}\n",
-        result.policy, args.trials, args.seed, args.cap,
+        result.policy, args.protocol.trials, args.protocol.seed, args.protocol.cap,
     );
     out += "position  mean_attempts  ci95_low  ci95_high  cap_hits\n";
     for p in &result.curve.points {

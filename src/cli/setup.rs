@@ -1,7 +1,8 @@
 //! What both protocols of `experiment` check and build before any work: the counts and noise
 //! level, the output files, the server's runs and the world.
 
-use super::commands::{ExperimentArgs, hand_config, policy_options};
+use super::args::ExperimentArgs;
+use super::commands::{hand_config, policy_options};
 use super::outputs::{check_graph_output, check_outputs, is_stdout, per_approach};
 use super::{CliError, worlds};
 use afford::approach::PolicyOptions;
@@ -14,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 /// The noise level of an experiment, once its counts are checked to be at least 1.
 pub(super) fn checked_level(args: &ExperimentArgs) -> Result<u8, CliError> {
-    if args.trials == 0 || args.cap == 0 {
+    if args.protocol.trials == 0 || args.protocol.cap == 0 {
         return Err(CliError::Zero {
             command: "experiment",
             flags: "--trials and --cap",
@@ -90,7 +91,7 @@ pub(super) fn experiment_world(
     session: &Session,
     level: u8,
 ) -> Result<ExperimentWorld, CliError> {
-    let hand = session.hands.select(args.hand.as_deref())?;
+    let hand = session.hands.select(args.hand.hand.as_deref())?;
     let options = PolicyOptions {
         switch: args.hybrid.switch,
         diagnosis: !args.hybrid.no_diagnosis,
@@ -106,7 +107,7 @@ pub(super) fn experiment_world(
             args.outcomes.as_deref(),
             &hand_config(&hand),
             level,
-            (args.noise.episodes, args.seed),
+            (args.noise.episodes, args.protocol.seed),
             args.verbose,
         )
     })?;
@@ -137,7 +138,7 @@ pub(super) fn run_record<'a>(
     started: oxsdatatypes::DateTime,
 ) -> super::trust::RunRecord<'a> {
     super::trust::RunRecord {
-        seed: args.seed,
+        seed: args.protocol.seed,
         hand: &hand.id,
         outcomes: args.outcomes.as_deref(),
         noise: level,
