@@ -46,34 +46,7 @@ pub enum Command {
         paths: Vec<PathBuf>,
     },
     /// Run SPARQL over the ontology and any knowledge files.
-    Query {
-        /// A query file (.rq).
-        file: Option<PathBuf>,
-        /// The query text itself.
-        #[arg(
-            short = 'e',
-            long = "expression",
-            value_name = "TEXT",
-            conflicts_with = "file"
-        )]
-        expression: Option<String>,
-        /// Knowledge-base files loaded beside the ontology (repeatable).
-        #[arg(long = "data", value_name = "FILE")]
-        data: Vec<PathBuf>,
-        /// How to print the answer.
-        #[arg(long, value_enum, default_value_t = Format::Table)]
-        format: Format,
-        /// List the example queries shipped in queries/ with a line each.
-        #[arg(long, conflicts_with_all = ["file", "expression"])]
-        list: bool,
-        /// Print a shipped query's text (a name `--list` prints, with or without queries/).
-        #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "expression", "list", "data", "format"])]
-        show: Option<String>,
-        #[command(flatten)]
-        server: ReadArgs,
-        #[command(flatten)]
-        inputs: Inputs,
-    },
+    Query(QueryArgs),
     /// One grasp episode in the simulator: its outcome and measurements.
     Simulate {
         /// The object's identifier (see `afford query queries/objects_with_shapes_and_sizes.rq`).
@@ -103,27 +76,7 @@ pub enum Command {
     /// Where inferred claims and the evidence disagree, each with the axiom to change in Protégé.
     Disagree(super::trust::DisagreeArgs),
     /// Every catalogue object × 16 grasps, simulated in parallel.
-    Dataset {
-        /// Write the training set as CSV (`-`: standard output).
-        #[arg(short = 'o', long, value_name = "FILE.csv")]
-        out: Option<PathBuf>,
-        /// Write the training set as triples of the ontology (`-`: standard output).
-        #[arg(long, value_name = "FILE.ttl")]
-        ttl: Option<PathBuf>,
-        /// How to print how hard the world is, per object.
-        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
-        format: ReportFormat,
-        /// Describe an outcome table (Table I, shape,size,region,force,outcome, or a dataset
-        /// CSV) instead of simulating the catalogue.
-        #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["out", "ttl"])]
-        outcomes: Option<PathBuf>,
-        #[command(flatten)]
-        world: WorldArgs,
-        #[command(flatten)]
-        objects: ObjectsArgs,
-        #[command(flatten)]
-        inputs: Inputs,
-    },
+    Dataset(DatasetArgs),
     /// The paper's protocol: one learning curve of one approach.
     Experiment(ExperimentArgs),
     /// Load a saved knowledge base into a SPARQL server (Graph Store Protocol): the ontology and
@@ -547,6 +500,61 @@ pub struct ExperimentArgs {
     /// Print the developer's figures (time per attempt by stage): the global `--verbose`.
     #[arg(skip)]
     pub verbose: bool,
+}
+
+/// `afford dataset`'s flags.
+#[derive(Debug, Args)]
+pub struct DatasetArgs {
+    /// Write the training set as CSV (`-`: standard output).
+    #[arg(short = 'o', long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Write the training set as triples of the ontology (`-`: standard output).
+    #[arg(long, value_name = "FILE.ttl")]
+    pub ttl: Option<PathBuf>,
+    /// How to print how hard the world is, per object.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+    pub format: ReportFormat,
+    /// Describe an outcome table (Table I, shape,size,region,force,outcome, or a dataset
+    /// CSV) instead of simulating the catalogue.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["out", "ttl"])]
+    pub outcomes: Option<PathBuf>,
+    #[command(flatten)]
+    pub world: WorldArgs,
+    #[command(flatten)]
+    pub objects: ObjectsArgs,
+    #[command(flatten)]
+    pub inputs: Inputs,
+}
+
+/// `afford query`'s flags.
+#[derive(Debug, Args)]
+pub struct QueryArgs {
+    /// A query file (.rq).
+    pub file: Option<PathBuf>,
+    /// The query text itself.
+    #[arg(
+        short = 'e',
+        long = "expression",
+        value_name = "TEXT",
+        conflicts_with = "file"
+    )]
+    pub expression: Option<String>,
+    /// Knowledge-base files loaded beside the ontology (repeatable).
+    #[arg(long = "data", value_name = "FILE")]
+    pub data: Vec<PathBuf>,
+    /// How to print the answer.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// List the example queries shipped in queries/ with a line each.
+    #[arg(long, conflicts_with_all = ["file", "expression"])]
+    pub list: bool,
+    /// Print a shipped query's text (a name `--list` prints, with or without queries/).
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "expression", "list", "data", "format"])]
+    pub show: Option<String>,
+    #[command(flatten)]
+    pub server: ReadArgs,
+    #[command(flatten)]
+    pub inputs: Inputs,
 }
 
 /// `--approach`: the library's approaches, each with its summary as its help.

@@ -1,6 +1,8 @@
 //! The simulation and experiment commands.
 
-use super::args::{ExperimentArgs, Inputs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs};
+use super::args::{
+    DatasetArgs, ExperimentArgs, Inputs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
+};
 use super::outputs::{
     chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
     knowledge_bytes, write_outputs,
@@ -95,31 +97,23 @@ fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> 
     Ok(())
 }
 
-/// What `dataset` writes and prints.
-pub struct DatasetArgs<'a> {
-    pub out: Option<&'a Path>,
-    pub ttl: Option<&'a Path>,
-    pub format: ReportFormat,
-    pub outcomes: Option<&'a Path>,
-}
-
-pub fn dataset(
-    args: DatasetArgs,
-    world: &WorldArgs,
-    objects: &ObjectsArgs,
-    inputs: &Inputs,
-) -> Result<(), CliError> {
-    let paths: Vec<&Path> = [args.out, args.ttl].into_iter().flatten().collect();
+/// `afford dataset`: simulate the catalogue (or describe a table), then write and print.
+pub fn dataset(args: &DatasetArgs) -> Result<(), CliError> {
+    let (world, objects, inputs) = (&args.world, &args.objects, &args.inputs);
+    let paths: Vec<&Path> = [args.out.as_deref(), args.ttl.as_deref()]
+        .into_iter()
+        .flatten()
+        .collect();
     check_outputs(&paths)?;
-    if let Some(path) = args.out {
+    if let Some(path) = args.out.as_deref() {
         format_for(path, "the training set", &[FileFormat::Csv])?;
     }
-    if let Some(path) = args.ttl {
+    if let Some(path) = args.ttl.as_deref() {
         check_graph_output(path, "the training set")?;
     }
     let stdout_taken = paths.iter().any(|p| is_stdout(p));
     let session = super::visit::session_visiting(inputs, objects)?;
-    if let Some(path) = args.outcomes {
+    if let Some(path) = args.outcomes.as_deref() {
         let table = worlds::read_table(&session, path)?;
         let difficulty = Difficulty::of(
             &table.table.objects,
@@ -161,10 +155,10 @@ pub fn dataset(
     };
     report(&text, stdout_taken);
     let mut outputs: Vec<(&Path, Vec<u8>)> = Vec::new();
-    if let Some(path) = args.out {
+    if let Some(path) = args.out.as_deref() {
         outputs.push((path, dataset.to_csv(&session.catalogue)?));
     }
-    if let Some(path) = args.ttl {
+    if let Some(path) = args.ttl.as_deref() {
         let rules = afford::rules::RuleSet::load(&session.queries)?;
         let store = session.store.clone();
         let mut writer = afford::knowledge::KnowledgeWriter::new(rules);

@@ -25,7 +25,7 @@ use afford::session::{Session, SessionOptions};
 use afford::store::queries::{self, QuerySource};
 use afford::store::results::{OutputFormat, write_answer};
 use afford::store::{Answer, Graph, Query};
-use args::{Cli, Command, Format, Inputs};
+use args::{Cli, Command, Format, Inputs, QueryArgs};
 use clap::CommandFactory;
 pub use error::CliError;
 use oxigraph::io::RdfFormat;
@@ -52,28 +52,9 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
         Command::Check { paths } => run_check(&paths),
         Command::Verify(args) => trust::verify(&args),
         Command::Disagree(args) => trust::disagree(&args),
-        Command::Query {
-            file,
-            expression,
-            data,
-            format,
-            list,
-            show,
-            server,
-            inputs,
-        } => match show {
-            Some(name) => show_query(&name, &inputs),
-            None => run_query(
-                QueryArgs {
-                    file: file.as_deref(),
-                    expression: expression.as_deref(),
-                    data: &data,
-                    format,
-                    list,
-                    server: &server,
-                },
-                &inputs,
-            ),
+        Command::Query(args) => match &args.show {
+            Some(name) => show_query(name, &args.inputs),
+            None => run_query(&args),
         },
         Command::Export {
             out,
@@ -125,25 +106,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
             &inputs,
         )
         .map_err(CliError::from),
-        Command::Dataset {
-            out,
-            ttl,
-            format,
-            outcomes,
-            world,
-            objects,
-            inputs,
-        } => commands::dataset(
-            commands::DatasetArgs {
-                out: out.as_deref(),
-                ttl: ttl.as_deref(),
-                format,
-                outcomes: outcomes.as_deref(),
-            },
-            &world,
-            &objects,
-            &inputs,
-        ),
+        Command::Dataset(args) => commands::dataset(&args),
         Command::Experiment(mut args) => {
             args.verbose = verbose;
             commands::experiment(args)
@@ -388,16 +351,7 @@ fn run_check(paths: &[std::path::PathBuf]) -> Result<(), CliError> {
     }
 }
 
-struct QueryArgs<'a> {
-    file: Option<&'a Path>,
-    expression: Option<&'a str>,
-    data: &'a [std::path::PathBuf],
-    format: Format,
-    list: bool,
-    server: &'a args::ReadArgs,
-}
-
-fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
+fn run_query(args: &QueryArgs) -> Result<(), CliError> {
     let QueryArgs {
         file,
         expression,
@@ -405,7 +359,10 @@ fn run_query(args: QueryArgs, inputs: &Inputs) -> Result<(), CliError> {
         format,
         list,
         server,
+        inputs,
+        ..
     } = args;
+    let (file, expression, format, list) = (file.as_deref(), expression.as_deref(), *format, *list);
     if list {
         if let Some(folder) = &inputs.queries {
             afford::store::queries::check_queries_folder(folder)?;
