@@ -8,7 +8,7 @@ use crate::hands::Hands;
 use crate::ontology::check::{self, CheckReport, Readings};
 use crate::ontology::load::{self, Document, LoadError};
 use crate::ontology::vocab::{GRASPING, GRASPING_ONTOLOGY, OWL, RDF};
-use crate::store::queries::{QuerySource, check_queries_folder};
+use crate::store::queries::{QueriesFolderError, QuerySource, check_queries_folder};
 use crate::store::{Graph, KnowledgeStore};
 use std::path::{Path, PathBuf};
 
@@ -99,11 +99,18 @@ fn project_folder() -> Option<Result<PathBuf, String>> {
     })
 }
 
-/// The SPARQL files a command runs: `--queries`, else `./queries/` beside a project's
-/// `./ontology/` when no ontology is given, else the embedded ones.
-pub fn query_source(queries: Option<&Path>, ontology: &[PathBuf]) -> QuerySource {
-    match queries {
-        Some(folder) => QuerySource::from_folder(folder),
+/// The SPARQL files a command runs, decided here alone: a folder given (checked to be laid out
+/// as afford reads it), else `./queries/` beside a project's `./ontology/` when no ontology is
+/// given, else the embedded ones.
+pub fn query_source(
+    queries: Option<&Path>,
+    ontology: &[PathBuf],
+) -> Result<QuerySource, QueriesFolderError> {
+    Ok(match queries {
+        Some(folder) => {
+            check_queries_folder(folder)?;
+            QuerySource::from_folder(folder)
+        }
         None if ontology.is_empty()
             && Path::new(PROJECT_QUERIES).is_dir()
             && matches!(project_folder(), Some(Ok(_))) =>
@@ -111,7 +118,7 @@ pub fn query_source(queries: Option<&Path>, ontology: &[PathBuf]) -> QuerySource
             QuerySource::from_folder(PROJECT_QUERIES)
         }
         None => QuerySource::embedded(),
-    }
+    })
 }
 
 /// The ontology documents for these paths: as `Session::open` loads them with no catalogue
@@ -340,9 +347,7 @@ impl Session {
                 CatalogueChoice::Name(_) => None,
             })
             .collect();
-        if let Some(folder) = &options.queries {
-            check_queries_folder(folder)?;
-        }
+        let queries = query_source(options.queries.as_deref(), &options.ontology)?;
         let (mut documents, mut sources) = documents_with(&options.ontology, &files)?;
         let mut data: Vec<Document> = Vec::new();
         for path in &options.data {
@@ -361,7 +366,6 @@ impl Session {
         let store = KnowledgeStore::new();
         store.load_documents(&documents, Graph::Ontology)?;
         store.load_documents(&data, Graph::Learned)?;
-        let queries = query_source(options.queries.as_deref(), &options.ontology);
         sources.queries = queries.folder.clone();
         sources.ontology = documents.iter().map(|d| d.source_name.clone()).collect();
         crate::rules::entail(&store, &queries, &[Graph::Ontology, Graph::Learned])?;

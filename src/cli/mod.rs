@@ -22,7 +22,7 @@ mod worlds;
 
 use afford::Error;
 use afford::session::{Session, SessionOptions};
-use afford::store::queries::{self, QuerySource};
+use afford::store::queries;
 use afford::store::results::{OutputFormat, write_answer};
 use afford::store::{Answer, Graph, Query};
 use args::{Cli, Command, Format, Inputs, QueryArgs};
@@ -250,13 +250,7 @@ pub fn usage_error_line(error: &clap::Error) -> String {
 /// Print a shipped query's text (`afford query --show NAME`): an override's under --queries.
 fn show_query(name: &str, inputs: &Inputs) -> Result<(), CliError> {
     let shipped = name.strip_prefix("queries/").unwrap_or(name);
-    let source = match &inputs.queries {
-        Some(folder) => {
-            afford::store::queries::check_queries_folder(folder)?;
-            QuerySource::from_folder(folder)
-        }
-        None => QuerySource::embedded(),
-    };
+    let source = sources::queries(inputs)?;
     if !queries::EMBEDDED.iter().any(|(path, _)| *path == shipped) {
         return Err(Error::from(afford::domain::UnknownName::new(
             "shipped query",
@@ -364,14 +358,7 @@ fn run_query(args: &QueryArgs) -> Result<(), CliError> {
     } = args;
     let (file, expression, format, list) = (file.as_deref(), expression.as_deref(), *format, *list);
     if list {
-        if let Some(folder) = &inputs.queries {
-            afford::store::queries::check_queries_folder(folder)?;
-        }
-        let source = inputs
-            .queries
-            .clone()
-            .map(QuerySource::from_folder)
-            .unwrap_or_default();
+        let source = sources::queries(inputs)?;
         let mut out = String::new();
         for (path, _) in queries::EMBEDDED {
             if path.ends_with(".rq") {

@@ -13,8 +13,8 @@ use oxigraph::model::NamedNode;
 use std::path::PathBuf;
 
 /// The SPARQL files a command without a session runs: as `Session::open` chooses them.
-fn query_source(inputs: &Inputs) -> afford::store::queries::QuerySource {
-    afford::session::query_source(inputs.queries.as_deref(), &inputs.ontology)
+fn query_source(inputs: &Inputs) -> Result<afford::store::queries::QuerySource, afford::Error> {
+    super::sources::queries(inputs)
 }
 
 /// The server named by the flags, if any.
@@ -102,7 +102,7 @@ pub(super) fn query(
     run: Option<&str>,
     inputs: &Inputs,
 ) -> Result<Answer, CliError> {
-    Ok(served::query(endpoint, &query_source(inputs), query, run)?)
+    Ok(served::query(endpoint, &query_source(inputs)?, query, run)?)
 }
 
 /// `afford export --endpoint`: the server's graphs of the given kinds (one run's with `--run`)
@@ -114,7 +114,7 @@ pub(super) fn store_of(
     inputs: &Inputs,
 ) -> Result<KnowledgeStore, CliError> {
     let store = KnowledgeStore::new();
-    for (kind, triples) in served::read(endpoint, &query_source(inputs), run, kinds)? {
+    for (kind, triples) in served::read(endpoint, &query_source(inputs)?, run, kinds)? {
         store
             .insert_triples(&triples, kind)
             .map_err(afford::Error::from)?;

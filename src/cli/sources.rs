@@ -1,10 +1,21 @@
 //! The line a run ends with on standard error: which ontology files and which SPARQL folder it
 //! used (stdout's formats stay as they are). Recorded when a command opens its session.
 
+use super::args::Inputs;
 use afford::session::Sources;
+use afford::store::queries::QuerySource;
 use std::sync::Mutex;
 
 static LINE: Mutex<Option<String>> = Mutex::new(None);
+
+/// The SPARQL a command runs, as every command decides it (`afford::session::query_source`):
+/// the one place the command line turns `--queries` and `--ontology` into a source.
+pub fn queries(inputs: &Inputs) -> Result<QuerySource, afford::Error> {
+    Ok(afford::session::query_source(
+        inputs.queries.as_deref(),
+        &inputs.ontology,
+    )?)
+}
 
 /// Remember the sources of the session a command opened (the first one opened is reported).
 pub fn record(sources: &Sources) {
