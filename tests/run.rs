@@ -314,7 +314,21 @@ fn explain_shows_the_ontology_chain_and_the_votes() {
     assert_eq!(run.status, 0, "{}", run.stderr);
     let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
     assert_eq!(value["approach"], "voting");
-    assert_eq!(value["votes"].as_array().unwrap().len(), 16);
+    assert_eq!(value["grasps"].as_array().unwrap().len(), 16);
+    // One form for one table: the rows are `afford vote`'s, value for value.
+    let vote = afford(&[
+        "vote",
+        "--object",
+        "homer-small",
+        "--data",
+        kb,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(vote.status, 0, "{}", vote.stderr);
+    let vote: serde_json::Value = serde_json::from_str(&vote.stdout).unwrap();
+    assert_eq!(value["grasps"], vote["grasps"]);
+    assert_eq!(value["chosen"], vote["chosen"]);
     // The large salt box slipped from above at small force: the diagnosis (more force) rules out
     // above at no and small force; its known success decides.
     let run = afford(&[

@@ -30,13 +30,10 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
         format,
         outcomes,
     } = args;
-    use super::args::ExplainApproach;
+    use afford::approach::{Approach, PolicyOptions};
     use afford::domain::Grasp;
     use afford::ontology::vocab::local_name;
-    use afford::policy::Situation;
-    use afford::policy::hybrid::{self, DEFAULT_SWITCH, HybridPolicy};
-    use afford::policy::ontology::OntologyPolicy;
-    use afford::policy::voting::VotingPolicy;
+    use afford::policy::{Explained, Situation};
     use serde_json::json;
     let session = knowledge.open(inputs)?;
     let object_view = &worlds::perceived_object(&session, outcomes, knowledge.lookup, object)?;
@@ -59,19 +56,23 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
         object: object_view,
         tried: &[],
     };
-    // The policy's own explanation with this seed: the evidence and the decision it chooses by.
+    // The policy as an experiment builds it, and its own explanation with this seed: the
+    // evidence and the decision it chooses by.
+    let options = match approach {
+        super::args::ExplainApproach::Voting => policy_options(false, voting)?,
+        _ => PolicyOptions::default(),
+    };
+    let approach = match approach {
+        super::args::ExplainApproach::Ontology => Approach::Ontology,
+        super::args::ExplainApproach::Voting => Approach::Voting,
+        super::args::ExplainApproach::Hybrid => Approach::Hybrid,
+    };
+    let policy = approach.policy(&options, &session.queries, &[])?;
     let mut rng = StdRng::seed_from_u64(seed);
-    let (mut text, mut value, choice) = match approach {
-        ExplainApproach::Voting => {
-            let options = policy_options(false, voting)?;
-            let policy = VotingPolicy::new(
-                &session.queries,
-                options.terms,
-                options.ties,
-                options.no_repeat,
-            )?;
-            let explanation = policy.explain(&situation, &mut rng)?;
-            let choice = explanation.choice();
+    let explained = policy.explain(&situation, &mut rng)?;
+    let choice = explained.choice();
+    let (mut text, mut value) = match &explained {
+        Explained::Voting(explanation) => {
             let rows = &explanation.votes;
             let text = format!(
                 "object {object} ({shape}, {size}) · voting {} · ties {}\n{}",
@@ -81,40 +82,23 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
             );
             let value = json!({
                 "object": object, "shape": shape, "size": size, "approach": "voting",
-                "terms": options.terms.to_string(),
-                "votes": rows.iter().map(|r| json!({
-                    "grasp": r.grasp.to_string(),
-                    "attempts": [r.g.attempts, r.sh.attempts, r.sz.attempts, r.shsz.attempts],
-                    "successes": [r.g.successes, r.sh.successes, r.sz.successes, r.shsz.successes],
-                    "probabilities": [r.g.probability, r.sh.probability, r.sz.probability, r.shsz.probability],
-                    "vote": r.vote,
-                })).collect::<Vec<_>>(),
+                "terms": options.terms.to_string(), "ties": options.ties.to_string(),
+                "grasps": super::inspect::vote_records(rows, choice.grasp).json_rows(),
             });
-            (text, value, choice)
+            (text, value)
         }
-        ExplainApproach::Hybrid => {
-            let policy = HybridPolicy::new(&session.queries, DEFAULT_SWITCH, true)?;
-            let explanation = policy.explain(&situation, &mut rng)?;
+        Explained::Hybrid(explanation) => {
             let (evidence, diagnosis) = (&explanation.evidence, &explanation.diagnosis);
-            let branch = match &explanation.decision {
-                hybrid::Decision::Known { .. } => {
-                    "known successful action of its object type".to_owned()
-                }
-                hybrid::Decision::Rules { rung, .. } => {
-                    format!("rules (evidence thin): {}", rung.name())
-                }
-                hybrid::Decision::Votes { .. } => {
-                    "votes: the largest V of Eq. 1 among the candidates".to_owned()
-                }
-            };
+            let branch = explanation.decision.description();
             let candidates = explanation.decision.candidates();
             let text = format!(
-                "object {object}: shape {shape}, size {size} · hybrid (switch {DEFAULT_SWITCH})\n\
+                "object {object}: shape {shape}, size {size} · hybrid (switch {})\n\
                  attempts on object types of the same shape or size: {}\n\
                  failed on its object type (excluded): {}\n\
                  ruled out by the diagnosis: {}\n\
                  a grasp from above preferred: {}\n\
                  decision: {branch}\ncandidates: {}\n",
+                explanation.switch,
                 evidence.related_attempts,
                 list(names(&mut evidence.failed.iter())),
                 list(names(&mut diagnosis.ruled_out.iter())),
@@ -123,17 +107,15 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
             );
             let value = json!({
                 "object": object, "shape": shape, "size": size, "approach": "hybrid",
-                "switch": DEFAULT_SWITCH, "related_attempts": evidence.related_attempts,
+                "switch": explanation.switch, "related_attempts": evidence.related_attempts,
                 "failed": names(&mut evidence.failed.iter()),
                 "ruled_out": names(&mut diagnosis.ruled_out.iter()),
                 "prefer_above": diagnosis.prefer_above, "decision": branch,
                 "candidates": names(&mut candidates.iter()),
             });
-            (text, value, explanation.choice())
+            (text, value)
         }
-        ExplainApproach::Ontology => {
-            let policy = OntologyPolicy::new(&session.queries, false)?;
-            let explanation = policy.explain(&situation, &mut rng)?;
+        Explained::Ontology(explanation) => {
             let (evidence, decision) = (&explanation.evidence, &explanation.decision);
             let reason = decision.step.description();
             let both: Vec<String> = names(&mut evidence.size_and_shape().iter());
@@ -160,8 +142,16 @@ pub fn explain(args: ExplainArgs<'_>, inputs: &Inputs) -> Result<(), Error> {
                 "intersection": both, "decision": reason,
                 "candidates": names(&mut decision.candidates.iter()),
             });
-            (text, value, explanation.choice())
+            (text, value)
         }
+        // The approaches `explain` takes are the three above.
+        Explained::Thompson(_) | Explained::Baseline(_) => (
+            format!(
+                "object {object}: shape {shape}, size {size} · {}\n",
+                policy.name()
+            ),
+            json!({"object": object, "shape": shape, "size": size, "approach": approach.name()}),
+        ),
     };
     text += &format!(
         "chosen (seed {seed}): {} ({})\n",

@@ -146,7 +146,7 @@ pub fn vote(
     )?;
     let mut rng = StdRng::seed_from_u64(seed);
     // The vote table and the choice the policy makes from it, as the policy explains them.
-    let explanation = policy.explain(
+    let explanation = policy.explanation(
         &Situation {
             store: &session.store,
             object: perceived,
@@ -166,40 +166,7 @@ pub fn vote(
             out
         }
         _ => {
-            let mut records = Records::new(["region", "force"]);
-            for term in ["g", "sh", "sz", "shsz"] {
-                records.columns.extend([
-                    format!("{term}_successes"),
-                    format!("{term}_attempts"),
-                    format!("{term}_p"),
-                ]);
-            }
-            records
-                .columns
-                .extend(["v".to_owned(), "chosen".to_owned()]);
-            for row in rows {
-                let mut cells = vec![
-                    Cell::text(row.grasp.region.name()),
-                    Cell::text(row.grasp.force.name()),
-                ];
-                for term in row.terms() {
-                    cells.extend([
-                        Cell::count(term.successes),
-                        Cell::count(term.attempts),
-                        Cell::number(term.probability, 6),
-                    ]);
-                }
-                cells.push(Cell {
-                    text: format!("{:e}", row.vote),
-                    json: serde_json::json!(row.vote),
-                });
-                let chosen = row.grasp == choice.grasp;
-                cells.push(Cell {
-                    text: chosen.to_string(),
-                    json: serde_json::Value::Bool(chosen),
-                });
-                records.push(cells);
-            }
+            let records = vote_records(rows, choice.grasp);
             match format {
                 ReportFormat::Json => json_text(&serde_json::json!({
                     "object": object,
@@ -215,4 +182,45 @@ pub fn vote(
     };
     report(&text, false);
     Ok(())
+}
+
+/// The vote table as records, a grasp a row: each term's successes, attempts and probability, V,
+/// and whether it is the one chosen. `vote` prints them as CSV or JSON, and `explain --approach
+/// voting` puts the same JSON rows in its answer: one form for one table.
+pub(super) fn vote_records(rows: &[afford::policy::voting::VoteRow], chosen: Grasp) -> Records {
+    let mut records = Records::new(["region", "force"]);
+    for term in ["g", "sh", "sz", "shsz"] {
+        records.columns.extend([
+            format!("{term}_successes"),
+            format!("{term}_attempts"),
+            format!("{term}_p"),
+        ]);
+    }
+    records
+        .columns
+        .extend(["v".to_owned(), "chosen".to_owned()]);
+    for row in rows {
+        let mut cells = vec![
+            Cell::text(row.grasp.region.name()),
+            Cell::text(row.grasp.force.name()),
+        ];
+        for term in row.terms() {
+            cells.extend([
+                Cell::count(term.successes),
+                Cell::count(term.attempts),
+                Cell::number(term.probability, 6),
+            ]);
+        }
+        cells.push(Cell {
+            text: format!("{:e}", row.vote),
+            json: serde_json::json!(row.vote),
+        });
+        let is_chosen = row.grasp == chosen;
+        cells.push(Cell {
+            text: is_chosen.to_string(),
+            json: serde_json::Value::Bool(is_chosen),
+        });
+        records.push(cells);
+    }
+    records
 }

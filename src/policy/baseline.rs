@@ -1,6 +1,6 @@
 //! Baselines that do not learn: random without replacement, and an oracle that knows the world.
 
-use super::{Choice, Policy, Situation};
+use super::{Choice, Explained, Policy, Situation};
 use crate::domain::Grasp;
 use crate::policy::PolicyError;
 use rand::prelude::*;
@@ -16,12 +16,12 @@ impl Policy for RandomPolicy {
         "random".to_owned()
     }
 
-    fn choose(
-        &mut self,
+    fn explain(
+        &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError> {
-        Ok(untried_at_random(situation.tried, rng))
+    ) -> Result<Explained, PolicyError> {
+        Ok(Explained::Baseline(untried_at_random(situation.tried, rng)))
     }
 }
 
@@ -55,19 +55,19 @@ impl Policy for OraclePolicy {
         "oracle".to_owned()
     }
 
-    fn choose(
-        &mut self,
+    fn explain(
+        &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError> {
+    ) -> Result<Explained, PolicyError> {
         let known = &self.successes[situation.object.index];
-        match known.choose(rng) {
-            Some(grasp) => Ok(Choice {
+        Ok(Explained::Baseline(match known.choose(rng) {
+            Some(grasp) => Choice {
                 grasp: *grasp,
                 reason: "a grasp the simulator says succeeds".to_owned(),
-            }),
-            None => Ok(untried_at_random(situation.tried, rng)),
-        }
+            },
+            None => untried_at_random(situation.tried, rng),
+        }))
     }
 }
 

@@ -54,7 +54,7 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
         out.push((
             Box::new(policy),
             Box::new(move |situation, rng| {
-                let e = explainer.explain(situation, rng)?;
+                let e = explainer.explanation(situation, rng)?;
                 let (step, candidates) = ontology::plan(&e.evidence, literal);
                 assert_eq!(
                     (step, &candidates),
@@ -76,7 +76,7 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
         out.push((
             Box::new(policy),
             Box::new(move |situation, rng| {
-                let e = explainer.explain(situation, rng)?;
+                let e = explainer.explanation(situation, rng)?;
                 assert_eq!(e.votes.len(), 16);
                 let row = e.votes[e.decision.grasp.index()];
                 assert_eq!(row.vote, e.decision.best);
@@ -91,7 +91,7 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
         out.push((
             Box::new(policy),
             Box::new(move |situation, rng| {
-                let e = explainer.explain(situation, rng)?;
+                let e = explainer.explanation(situation, rng)?;
                 let step = hybrid::plan(&e.evidence, &e.diagnosis, situation.tried, e.switch);
                 let planned = match &step {
                     hybrid::Step::Known(c) | hybrid::Step::Rules(_, c) | hybrid::Step::Votes(c) => {
@@ -109,7 +109,7 @@ fn policies(kb: &Kb) -> Vec<(Box<dyn Policy>, Explain)> {
     out.push((
         Box::new(policy),
         Box::new(move |situation, rng| {
-            let e = explainer.explain(situation, rng)?;
+            let e = explainer.explanation(situation, rng)?;
             assert_eq!(e.decision.draws.len(), 16);
             for (draw, evidence) in e.decision.draws.iter().zip(&e.evidence) {
                 assert_eq!(draw.posterior, evidence.posterior());

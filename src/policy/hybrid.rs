@@ -18,7 +18,7 @@
 use super::evidence::{grasp_of, rows_about};
 use super::ontology::{Evidence, EvidenceQuery, Rung, cascade};
 use super::voting::{self, Terms, Ties, VoteQuery, VoteRow};
-use super::{Choice, Policy, Situation};
+use super::{Choice, Explained, Policy, Situation};
 use crate::domain::{Grasp, Region};
 use crate::ontology::vocab::grasping;
 use crate::policy::PolicyError;
@@ -86,7 +86,7 @@ impl HybridPolicy {
 
     /// The evidence for the situation's object and the decision over it: what `choose` returns
     /// the choice of. The vote table is read only when the votes decide.
-    pub fn explain(
+    pub fn explanation(
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
@@ -273,6 +273,17 @@ impl Decision {
         }
     }
 
+    /// The branch taken, in words (what `afford explain` prints).
+    pub fn description(&self) -> String {
+        match self {
+            Decision::Known { .. } => "known successful action of its object type".to_owned(),
+            Decision::Rules { rung, .. } => format!("rules (evidence thin): {}", rung.name()),
+            Decision::Votes { .. } => {
+                "votes: the largest V of Eq. 1 among the candidates".to_owned()
+            }
+        }
+    }
+
     /// The branch's index in [`HybridPolicy::branches`].
     fn branch(&self) -> usize {
         match self {
@@ -328,12 +339,21 @@ impl Policy for HybridPolicy {
         name
     }
 
+    fn explain(
+        &self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Explained, PolicyError> {
+        Ok(Explained::Hybrid(self.explanation(situation, rng)?))
+    }
+
+    // The experiment's choice also counts the branch it took.
     fn choose(
         &mut self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
     ) -> Result<Choice, PolicyError> {
-        let explanation = self.explain(situation, rng)?;
+        let explanation = self.explanation(situation, rng)?;
         self.branches[explanation.decision.branch()] += 1;
         Ok(explanation.choice())
     }

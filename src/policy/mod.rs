@@ -67,16 +67,54 @@ impl PolicyError {
     }
 }
 
+/// A policy's explanation of one decision: the evidence it read and the decision over it, in
+/// the policy's own terms (what `afford explain` renders), or the bare choice of a baseline.
+#[derive(Debug, Clone)]
+pub enum Explained {
+    /// Approach II's sets and cascade.
+    Ontology(ontology::Explanation),
+    /// Approach I's vote table and decision.
+    Voting(voting::Explanation),
+    /// The hybrid's evidence, diagnosis and branch.
+    Hybrid(hybrid::Explanation),
+    /// Thompson sampling's posteriors and draws.
+    Thompson(thompson::Explanation),
+    /// A baseline's choice, which reads no evidence.
+    Baseline(Choice),
+}
+
+impl Explained {
+    /// The choice the explanation ends in.
+    pub fn choice(&self) -> Choice {
+        match self {
+            Explained::Ontology(e) => e.choice(),
+            Explained::Voting(e) => e.choice(),
+            Explained::Hybrid(e) => e.choice(),
+            Explained::Thompson(e) => e.choice(),
+            Explained::Baseline(choice) => choice.clone(),
+        }
+    }
+}
+
 /// A grasp selection policy.
 pub trait Policy: Send {
     /// The policy's name.
     fn name(&self) -> String;
-    /// Pick the next grasp.
+    /// The evidence for the situation's object and the decision over it.
+    fn explain(
+        &self,
+        situation: &Situation<'_>,
+        rng: &mut StdRng,
+    ) -> Result<Explained, PolicyError>;
+    /// Pick the next grasp: the choice of the policy's own explanation, so `afford explain`
+    /// cannot disagree with an experiment.
     fn choose(
         &mut self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError>;
+    ) -> Result<Choice, PolicyError> {
+        Ok(self.explain(situation, rng)?.choice())
+    }
 }
 
 /// A failure of a policy's decision: its query (whose fault the store's error tells) or the

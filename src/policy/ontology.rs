@@ -9,7 +9,7 @@
 //! The cascade is [`cascade`]; the hybrid policy runs the same one over its own allowed grasps.
 
 use super::evidence::{grasp_of, rows_about};
-use super::{Choice, Policy, Situation};
+use super::{Choice, Explained, Policy, Situation};
 use crate::domain::Grasp;
 use crate::policy::PolicyError;
 use crate::store::queries::QuerySource;
@@ -281,7 +281,7 @@ impl OntologyPolicy {
 
     /// The evidence for the situation's object and the decision over it: what `choose` returns
     /// the choice of.
-    pub fn explain(
+    pub fn explanation(
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
@@ -304,12 +304,12 @@ impl Policy for OntologyPolicy {
         }
     }
 
-    fn choose(
-        &mut self,
+    fn explain(
+        &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError> {
-        Ok(self.explain(situation, rng)?.choice())
+    ) -> Result<Explained, PolicyError> {
+        Ok(Explained::Ontology(self.explanation(situation, rng)?))
     }
 }
 

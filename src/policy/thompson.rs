@@ -10,7 +10,7 @@
 //! this visit is tried.
 
 use super::evidence::{GraspRow, rows_about, rows_by_grasp};
-use super::{Choice, Policy, PolicyError, Situation};
+use super::{Choice, Explained, Policy, PolicyError, Situation};
 use crate::domain::Grasp;
 use crate::store::queries::QuerySource;
 use crate::store::{KnowledgeStore, Query, StoreError};
@@ -148,7 +148,7 @@ impl ThompsonPolicy {
 
     /// The evidence for the situation's object and the decision over it: what `choose` returns
     /// the choice of.
-    pub fn explain(
+    pub fn explanation(
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
@@ -311,12 +311,12 @@ impl Policy for ThompsonPolicy {
         "thompson".to_owned()
     }
 
-    fn choose(
-        &mut self,
+    fn explain(
+        &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError> {
-        Ok(self.explain(situation, rng)?.choice())
+    ) -> Result<Explained, PolicyError> {
+        Ok(Explained::Thompson(self.explanation(situation, rng)?))
     }
 }
 

@@ -17,7 +17,7 @@ pub use table::{vote_number, vote_table_text};
 pub use terms::{Terms, Ties};
 pub use votes::{TermCount, UNDEFINED_ESTIMATE, VoteQuery, VoteRow, ZERO_ESTIMATE, estimate};
 
-use super::{Choice, Policy, PolicyError, Situation};
+use super::{Choice, Explained, Policy, PolicyError, Situation};
 use crate::domain::Grasp;
 use crate::store::KnowledgeStore;
 use crate::store::queries::QuerySource;
@@ -74,7 +74,7 @@ impl VotingPolicy {
 
     /// The vote table for the situation's object and the decision over it: what `choose`
     /// returns the choice of.
-    pub fn explain(
+    pub fn explanation(
         &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
@@ -231,12 +231,12 @@ impl Policy for VotingPolicy {
         }
     }
 
-    fn choose(
-        &mut self,
+    fn explain(
+        &self,
         situation: &Situation<'_>,
         rng: &mut StdRng,
-    ) -> Result<Choice, PolicyError> {
-        Ok(self.explain(situation, rng)?.choice())
+    ) -> Result<Explained, PolicyError> {
+        Ok(Explained::Voting(self.explanation(situation, rng)?))
     }
 }
 
