@@ -1,69 +1,24 @@
 //! The simulation and experiment commands.
 
-use super::args::{
-    DatasetArgs, ExperimentArgs, Inputs, ObjectsArgs, ReportFormat, VotingArgs, WorldArgs,
-};
+use super::args::{DatasetArgs, ExperimentArgs, Inputs, ObjectsArgs, ReportFormat};
+use super::outputs::progress_bar;
 use super::outputs::{
     chart_bytes, check_graph_output, check_output_dir, check_outputs, inferred_bytes, is_stdout,
     knowledge_bytes, write_outputs,
 };
 use super::results::{Summary, Transfer, curves_json, summaries_json};
 use super::setup::{
-    ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,
-    experiment_world,
+    ExperimentFiles, ExperimentWorld, approach_runs, checked_level, episode_config,
+    experiment_files, experiment_world, hand_config,
 };
 use super::{CliError, options, print, report, worlds};
-use afford::Error;
-use afford::approach::PolicyOptions;
 use afford::dataset::Dataset;
 use afford::experiment::difficulty::Difficulty;
 use afford::experiment::runner::RunnerFactory;
 use afford::experiment::{self, ExperimentConfig};
-use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
-use afford::policy::voting::{Terms, Ties};
 use afford::session::SessionOptions;
-use afford::simulation::{EpisodeConfig, Noise};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::Path;
-
-pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
-    EpisodeConfig {
-        noise: Noise {
-            position_m: world.position_noise,
-            yaw_rad: world.yaw_noise.to_radians(),
-            friction_rel: world.friction_noise,
-        },
-        noise_seed: world.noise_seed,
-        ..hand_config(hand)
-    }
-}
-
-/// The nominal episode configuration with this hand.
-pub(super) fn hand_config(hand: &Hand) -> EpisodeConfig {
-    EpisodeConfig {
-        gripper: hand.gripper.clone(),
-        ..EpisodeConfig::default()
-    }
-}
-
-/// A progress bar on a terminal's standard error; hidden otherwise.
-pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(length as u64);
-    if std::io::stderr().is_terminal() && length > 0 {
-        bar.set_draw_target(ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
-                .expect("a valid template")
-                .progress_chars("=> "),
-        );
-        bar.set_message(what.to_owned());
-    } else {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    bar
-}
 
 /// Print each curve's check; fail (exit 1) when one differs or is missing, or none was checked.
 fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> {
@@ -186,18 +141,6 @@ enum Comparison {
     Transfer(Transfer),
     /// A fleet's lines against one robot alone.
     Fleet(String),
-}
-
-pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, Error> {
-    let terms: Terms = voting.terms.parse()?;
-    let ties: Ties = voting.ties.parse()?;
-    Ok(PolicyOptions {
-        literal,
-        terms,
-        ties,
-        no_repeat: voting.no_repeat,
-        ..PolicyOptions::default()
-    })
 }
 
 /// What `figures` does: write the figures into a folder, or check those committed in one.

@@ -2,7 +2,7 @@
 //! for an object) rendered; nothing is recomputed here.
 
 use super::args::{Inputs, VotingArgs};
-use super::commands::policy_options;
+use super::setup::policy_options;
 use super::{print, worlds};
 use afford::Error;
 use rand::SeedableRng;

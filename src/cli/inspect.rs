@@ -41,7 +41,7 @@ pub fn simulate(
     let (_, entry) = super::visit::find_object(&session, lookup, object)?;
     let model = entry.model()?;
     let hand = session.hands.select(world.hand.hand.as_deref())?;
-    let mut config = super::commands::episode_config(world, &hand);
+    let mut config = super::setup::episode_config(world, &hand);
     config.record_frames = render.is_some();
     let episode =
         simulation::simulate(&model, Grasp::new(region, force), &config).map_err(|e| {
@@ -134,7 +134,7 @@ pub fn vote(
 ) -> Result<(), Error> {
     use afford::policy::voting::{VotingPolicy, vote_table_text};
     use afford::policy::{Perceived, Situation};
-    let voting_options = super::commands::policy_options(false, voting)?;
+    let voting_options = super::setup::policy_options(false, voting)?;
     let session = knowledge.open(inputs)?;
     let perceived: &Perceived =
         &worlds::perceived_object(&session, outcomes, knowledge.lookup, object)?;

@@ -3,7 +3,7 @@
 
 use super::args::ExperimentArgs;
 use super::args::ReportFormat;
-use super::commands::progress_bar;
+use super::outputs::progress_bar;
 use super::outputs::{chart_bytes, inferred_bytes, knowledge_bytes, write_outputs};
 use super::setup::{
     ExperimentFiles, ExperimentWorld, approach_runs, checked_level, experiment_files,

@@ -8,8 +8,10 @@ use afford::ontology::load::Document;
 use afford::ontology::vocab::{LEARNED_ONTOLOGY, OWL};
 use afford::output::{FileFormat, format_for};
 use afford::store::Graph;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use oxigraph::io::RdfFormat;
 use oxigraph::model::{NamedNode, Triple};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 pub use afford::output::{check_output_dir, is_stdout};
@@ -223,6 +225,23 @@ mod interrupt {
     pub fn install() {
         let _ = on_signal;
     }
+}
+
+/// A progress bar on a terminal's standard error; hidden otherwise.
+pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(length as u64);
+    if std::io::stderr().is_terminal() && length > 0 {
+        bar.set_draw_target(ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_message(what.to_owned());
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar
 }
 
 #[cfg(test)]

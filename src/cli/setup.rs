@@ -1,15 +1,17 @@
 //! What both protocols of `experiment` check and build before any work: the counts and noise
 //! level, the output files, the server's runs and the world.
 
-use super::args::ExperimentArgs;
-use super::commands::{hand_config, policy_options};
+use super::args::{ExperimentArgs, VotingArgs, WorldArgs};
 use super::outputs::{check_graph_output, check_outputs, is_stdout, per_approach};
 use super::{CliError, worlds};
+use afford::Error;
 use afford::approach::PolicyOptions;
 use afford::experiment::{self, remote::RemoteRun};
 use afford::hands::Hand;
 use afford::output::{FileFormat, format_for};
+use afford::policy::voting::{Terms, Ties};
 use afford::session::Session;
+use afford::simulation::{EpisodeConfig, Noise};
 use afford::world;
 use std::path::{Path, PathBuf};
 
@@ -145,4 +147,38 @@ pub(super) fn run_record<'a>(
         episodes: args.noise.episodes,
         started,
     }
+}
+
+/// The episode configuration `--*-noise` and the hand give.
+pub(super) fn episode_config(world: &WorldArgs, hand: &Hand) -> EpisodeConfig {
+    EpisodeConfig {
+        noise: Noise {
+            position_m: world.position_noise,
+            yaw_rad: world.yaw_noise.to_radians(),
+            friction_rel: world.friction_noise,
+        },
+        noise_seed: world.noise_seed,
+        ..hand_config(hand)
+    }
+}
+
+/// The nominal episode configuration with this hand.
+pub(super) fn hand_config(hand: &Hand) -> EpisodeConfig {
+    EpisodeConfig {
+        gripper: hand.gripper.clone(),
+        ..EpisodeConfig::default()
+    }
+}
+
+/// The policy options the ontology's and voting's flags give.
+pub(super) fn policy_options(literal: bool, voting: &VotingArgs) -> Result<PolicyOptions, Error> {
+    let terms: Terms = voting.terms.parse()?;
+    let ties: Ties = voting.ties.parse()?;
+    Ok(PolicyOptions {
+        literal,
+        terms,
+        ties,
+        no_repeat: voting.no_repeat,
+        ..PolicyOptions::default()
+    })
 }

@@ -41,7 +41,7 @@ pub fn visits(
     let started = std::time::Instant::now();
     let total = session.catalogue.objects.len() * Grasp::ALL.len() * episodes;
     // The bar shows only for a noisy world's bank (a nominal world is simulated in a moment).
-    let bar = super::commands::progress_bar(if level > 0 { total } else { 0 }, "noisy episodes");
+    let bar = super::outputs::progress_bar(if level > 0 { total } else { 0 }, "noisy episodes");
     let visits =
         Visits::simulated_with(&session.catalogue, config, level, (episodes, seed), &|| {
             bar.inc(1)
