@@ -27,13 +27,33 @@ const CURVES: usize = 51;
 #[test]
 fn committed_curves_are_their_trials_and_the_first_trial_of_each_runs_again() {
     let run = afford(&[
-        "figures", "--check", DIR, "--trials", "1000", "--rerun", "1",
+        "figures",
+        "--check",
+        DIR,
+        "--trials",
+        "1000",
+        "--rerun",
+        "1",
+        "--readme",
+        "README.md",
     ]);
     assert_eq!(run.status, 0, "{}\n{}", run.stdout, run.stderr);
     let lines: Vec<&str> = run.stdout.lines().collect();
     assert_eq!(
         lines.last().copied(),
         Some(format!("{CURVES} curves re-derived, 0 differ").as_str()),
+        "{}",
+        run.stdout
+    );
+    // The charts (SVG and PNG of each of the plan's figures), report.md and the README's table,
+    // drawn again from the committed trials.
+    assert!(
+        lines.contains(&"same     report.md: drawn again from the trials")
+            && lines.contains(&"same     README.md: drawn again from the trials")
+            && lines.contains(&"same     noise.png: drawn again from the trials")
+            && lines.contains(
+                &"24 files (charts, report.md, README) drawn again from the trials, 0 differ"
+            ),
         "{}",
         run.stdout
     );
@@ -189,6 +209,108 @@ fn a_noisy_or_other_hand_trial_changed_with_its_curve_fails_the_rerun() {
             run.stdout
         );
     }
+}
+
+/// A copy of the whole committed folder.
+fn copy_all() -> tempfile::TempDir {
+    let work = tempfile::tempdir().unwrap();
+    for sub in ["", "trials"] {
+        std::fs::create_dir_all(work.path().join(sub)).unwrap();
+        for entry in std::fs::read_dir(root().join(DIR).join(sub)).unwrap() {
+            let entry = entry.unwrap();
+            if entry.file_type().unwrap().is_file() {
+                std::fs::copy(entry.path(), work.path().join(sub).join(entry.file_name())).unwrap();
+            }
+        }
+    }
+    work
+}
+
+#[test]
+fn a_figure_changed_in_report_md_a_chart_or_the_readme_table_is_caught() {
+    let work = copy_all();
+    // One figure of report.md (the ontology's nominal mean in the noise table), one point of a
+    // chart's data, one figure of the README's table: each curve still its trials'.
+    let report = work.path().join("report.md");
+    let text = std::fs::read_to_string(&report).unwrap();
+    let row = "| ontology, noise 0 | 1.571 [1.540, 1.601] | 0 |";
+    assert!(text.contains(row), "{text}");
+    std::fs::write(
+        &report,
+        text.replace(row, "| ontology, noise 0 | 1.570 [1.540, 1.601] | 0 |"),
+    )
+    .unwrap();
+    let chart = work.path().join("fig7.svg");
+    let svg = std::fs::read(&chart).unwrap();
+    let mut changed = svg.clone();
+    let at = changed.len() / 2;
+    changed[at] = if changed[at] == b'1' { b'2' } else { b'1' };
+    std::fs::write(&chart, changed).unwrap();
+    let readme = work.path().join("README.md");
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let row = "| thompson (bandit) | 2.040 [2.013, 2.069] | 2.245 | 2.945 | 4.328 |";
+    assert!(text.contains(row));
+    std::fs::write(&readme, text.replace(row, &row.replace("2.945", "2.954"))).unwrap();
+    let dir = work.path().display().to_string();
+    let readme = readme.display().to_string();
+    let run = afford(&[
+        "figures", "--check", &dir, "--trials", "1000", "--rerun", "1", "--readme", &readme,
+    ]);
+    assert_eq!(run.status, 1, "{}{}", run.stdout, run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    let report_line = text_line(
+        &std::fs::read_to_string(&report).unwrap(),
+        "| ontology, noise 0 |",
+    );
+    assert!(
+        lines.contains(
+            &format!(
+                "DIFFERS  report.md: line {report_line}: committed `| ontology, noise 0 | 1.570 \
+                 [1.540, 1.601] | 0 | |`, the trials give `| ontology, noise 0 | 1.571 [1.540, \
+                 1.601] | 0 | |`"
+            )
+            .as_str()
+        ),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        lines.contains(&"DIFFERS  fig7.svg: not the chart its curves' trials give"),
+        "{}",
+        run.stdout
+    );
+    let readme_line = text_line(
+        &std::fs::read_to_string(work.path().join("README.md")).unwrap(),
+        "| thompson (bandit) |",
+    );
+    assert!(
+        lines.contains(
+            &format!(
+                "DIFFERS  {readme}: line {readme_line}: `| thompson (bandit) | 2.040 [2.013, 2.069] \
+                 | 2.245 | 2.954 | 4.328 |`, the trials give `| thompson (bandit) | 2.040 [2.013, \
+                 2.069] | 2.245 | 2.945 | 4.328 |`"
+            )
+            .as_str()
+        ),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        lines.contains(
+            &"21 files (charts, report.md, README) drawn again from the trials, 3 differ"
+        ),
+        "{}",
+        run.stdout
+    );
+    assert_eq!(
+        lines.last().copied(),
+        Some("51 curves re-derived, 0 differ")
+    );
+}
+
+/// The 1-based number of the first line of `text` that starts with `start`.
+fn text_line(text: &str, start: &str) -> usize {
+    text.lines().position(|l| l.starts_with(start)).unwrap() + 1
 }
 
 #[test]

@@ -290,9 +290,13 @@ pub enum Command {
         /// re-derives all).
         #[arg(long, value_name = "N", default_value_t = 20, value_parser = at_least_one, requires = "check")]
         rerun: usize,
-        /// With --check: only the curve of this file stem (repeatable; default every curve).
+        /// With --check: only the curve of this file stem (repeatable; default every curve, and
+        /// then the charts and report.md are drawn again from the trials and compared too).
         #[arg(long, value_name = "STEM", requires = "check")]
         only: Vec<String>,
+        /// With --check: also this README's table of every approach against noise.
+        #[arg(long, value_name = "FILE", requires = "check")]
+        readme: Option<PathBuf>,
         #[command(flatten)]
         objects: ObjectsArgs,
         #[command(flatten)]

@@ -65,12 +65,23 @@ pub(super) fn progress_bar(length: usize, what: &str) -> ProgressBar {
     bar
 }
 
-/// Print each curve's check; fail (exit 1) when one differs or is missing, or none was checked.
-fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> {
+/// Print each curve's check, then each drawn file's; fail (exit 1) when one differs or is
+/// missing, or no curve was checked.
+fn report_check(checked: &afford::figures::Checked) -> Result<(), CliError> {
     use afford::figures::Verdict;
     let mut out = String::new();
     let (mut same, mut differ) = (0, 0);
-    for check in checks {
+    for check in &checked.files {
+        out += &match &check.verdict {
+            Verdict::Same { .. } => {
+                format!("same     {}: drawn again from the trials\n", check.stem)
+            }
+            Verdict::Differs(how) => format!("DIFFERS  {}: {how}\n", check.stem),
+            Verdict::Missing(why) => format!("MISSING  {}: {why}\n", check.stem),
+        };
+    }
+    let files_differ = checked.files.iter().filter(|c| !c.verdict.passed()).count();
+    for check in &checked.curves {
         out += &match &check.verdict {
             Verdict::Same { trials, rerun } => {
                 same += 1;
@@ -89,8 +100,15 @@ fn report_check(checks: &[afford::figures::CurveCheck]) -> Result<(), CliError> 
             }
         };
     }
+    if !checked.files.is_empty() {
+        out += &format!(
+            "{} files (charts, report.md, README) drawn again from the trials, {files_differ} differ\n",
+            checked.files.len() - files_differ
+        );
+    }
     out += &format!("{same} curves re-derived, {differ} differ\n");
     print(out.as_bytes());
+    differ += files_differ;
     if differ > 0 || same == 0 {
         return Err(CliError::FiguresDiffer { differ, same });
     }

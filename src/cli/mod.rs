@@ -254,6 +254,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
             check,
             rerun,
             only,
+            readme,
             objects,
             hand,
             inputs,
@@ -264,6 +265,7 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
                     afford::figures::Rerun {
                         trials: rerun,
                         only: only.clone(),
+                        readme: readme.clone(),
                     },
                 ),
                 None => commands::FiguresTarget::Write(&out_dir),

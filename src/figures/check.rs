@@ -5,7 +5,8 @@
 //! lines. A curve of the plan without a readable CSV fails, as does a re-run that gives fewer
 //! trials than asked. A CI can afford one trial per curve; the full count re-derives every trial.
 
-use super::{Context, CurveSpec, Figure, Settings, WorldKey, trials_path};
+use super::render::CURVES_HEADER;
+use super::{Context, CurveSpec, Figure, Run, Settings, Summary, WorldKey, trials_path};
 use crate::error::Error;
 use crate::experiment::curve::Curve;
 use crate::experiment::{self, TrialRecord, Visits};
@@ -75,6 +76,8 @@ pub struct Rerun {
     pub trials: usize,
     /// Only the curves of these file stems (every curve of the plan when empty).
     pub only: Vec<String>,
+    /// A README whose table of every approach against noise is drawn again from the curves.
+    pub readme: Option<std::path::PathBuf>,
 }
 
 /// Check the curves of `plan` committed in `dir`, running the first trials of each again.
@@ -85,7 +88,7 @@ pub fn check(
     settings: &Settings,
     dir: &Path,
     rerun: Rerun,
-) -> Result<Vec<CurveCheck>, Error> {
+) -> Result<Checked, Error> {
     let progress = &|_| {};
     let context = Context {
         session,
@@ -125,7 +128,158 @@ pub fn check(
         let verdict = check_one(&context, &spec, &committed, dir, &rerun, &mut worlds)?;
         checks.push(CurveCheck { stem, verdict });
     }
+    let files = if rerun.only.is_empty() {
+        outputs(
+            &context,
+            plan,
+            dir,
+            &checks,
+            &worlds,
+            rerun.readme.as_deref(),
+        )?
+    } else {
+        Vec::new()
+    };
+    Ok(Checked {
+        curves: checks,
+        files,
+    })
+}
+
+/// What `check` found: each curve, and each file drawn from the curves (every chart's SVG and
+/// PNG, report.md, a README's table), which are checked only when every curve is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Checked {
+    /// Each curve's check.
+    pub curves: Vec<CurveCheck>,
+    /// Each chart's and report.md's, named by file.
+    pub files: Vec<CurveCheck>,
+}
+
+/// The charts and report.md drawn again from the committed trials, compared with the files in
+/// `dir`; report.md's wall times (the "seconds" column) are no trial's and are not compared.
+fn outputs(
+    context: &Context<'_>,
+    plan: &[Figure],
+    dir: &Path,
+    curves: &[CurveCheck],
+    worlds: &HashMap<WorldKey, Visits>,
+    readme: Option<&Path>,
+) -> Result<Vec<CurveCheck>, Error> {
+    let names = std::iter::once("report.md".to_owned())
+        .chain(
+            plan.iter()
+                .flat_map(|f| ["svg", "png"].map(|e| format!("{}.{e}", f.name))),
+        )
+        .chain(readme.map(|r| r.display().to_string()));
+    let not_drawn = |why: String| -> Vec<CurveCheck> {
+        names
+            .clone()
+            .map(|stem| CurveCheck {
+                stem,
+                verdict: Verdict::Missing(why.clone()),
+            })
+            .collect()
+    };
+    if let Some(bad) = curves.iter().find(|c| !c.verdict.passed()) {
+        return Ok(not_drawn(format!(
+            "not drawn again: the curve {} is not its trials'",
+            bad.stem
+        )));
+    }
+    let mut done = HashMap::new();
+    for spec in self::curves(context, plan) {
+        let path = trials_path(dir, &spec);
+        let name = path.display().to_string();
+        let records = match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|text| experiment::trials::parse(&name, &text).map_err(|e| e.to_string()))
+        {
+            Ok(records) => records,
+            Err(why) => return Ok(not_drawn(format!("not drawn again: {name}: {why}"))),
+        };
+        let summary = Summary::of_visits(&records, &worlds[&spec.world].protocol);
+        done.insert(
+            spec.key(),
+            Run {
+                curve: Curve::from_trials(&records, context.cap),
+                summary,
+                seconds: None,
+            },
+        );
+    }
+    let table = worlds.get(&WorldKey::Table).map(Visits::describe);
+    let rendered = context.render(plan, &done, table.as_deref())?;
+    let mut checks = vec![CurveCheck {
+        stem: "report.md".to_owned(),
+        verdict: compare_report(&dir.join("report.md"), &rendered.report),
+    }];
+    for chart in &rendered.charts {
+        for (extension, bytes) in [("svg", chart.svg.as_bytes()), ("png", &chart.png[..])] {
+            let stem = format!("{}.{extension}", chart.name);
+            let verdict = match std::fs::read(dir.join(&stem)) {
+                Ok(committed) if committed == bytes => Verdict::Same {
+                    trials: 0,
+                    rerun: 0,
+                },
+                Ok(_) => Verdict::Differs("not the chart its curves' trials give".to_owned()),
+                Err(error) => Verdict::Missing(format!("{}: {error}", dir.join(&stem).display())),
+            };
+            checks.push(CurveCheck { stem, verdict });
+        }
+    }
+    if let Some(readme) = readme {
+        checks.push(super::readme::check(context, plan, &done, readme));
+    }
     Ok(checks)
+}
+
+/// report.md against the one the trials give, line by line, the seconds column aside.
+fn compare_report(path: &Path, derived: &str) -> Verdict {
+    let committed = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(error) => return Verdict::Missing(format!("{}: {error}", path.display())),
+    };
+    let (committed, derived) = (without_seconds(&committed), without_seconds(derived));
+    for (index, (kept, again)) in committed.iter().zip(&derived).enumerate() {
+        if kept != again {
+            return Verdict::Differs(format!(
+                "line {}: committed `{kept}`, the trials give `{again}`",
+                index + 1
+            ));
+        }
+    }
+    if committed.len() != derived.len() {
+        return Verdict::Differs(format!(
+            "{} lines committed, the trials give {}",
+            committed.len(),
+            derived.len()
+        ));
+    }
+    Verdict::Same {
+        trials: 0,
+        rerun: 0,
+    }
+}
+
+/// The report's lines with the last cell of each row of a table of curves blanked.
+fn without_seconds(text: &str) -> Vec<String> {
+    let mut in_table = false;
+    text.lines()
+        .map(|line| {
+            if line == CURVES_HEADER {
+                in_table = true;
+            } else if !line.starts_with('|') {
+                in_table = false;
+            } else if in_table && !line.starts_with("| ---") {
+                let cut = line.trim_end_matches('|').trim_end().rfind('|');
+                if let Some(cut) = cut {
+                    return format!("{}| |", &line[..cut]);
+                }
+            }
+            line.to_owned()
+        })
+        .collect()
 }
 
 fn check_one(

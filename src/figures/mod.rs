@@ -8,7 +8,6 @@ use crate::error::{EngineError, Error, write_atomically};
 use crate::experiment::curve::Curve;
 use crate::experiment::{self, ExperimentConfig, TrialRecord, Visits};
 use crate::hands::Hand;
-use crate::report::{self, Series, XAxis};
 use crate::session::Session;
 use crate::simulation::EpisodeConfig;
 use std::collections::HashMap;
@@ -16,8 +15,10 @@ use std::path::Path;
 
 mod check;
 mod plan;
+mod readme;
+mod render;
 
-pub use check::{CurveCheck, Rerun, Verdict, check};
+pub use check::{Checked, CurveCheck, Rerun, Verdict, check};
 
 pub use plan::{CurveSpec, Figure, Sweep, WorldKey, plan, total_trials};
 
@@ -88,11 +89,12 @@ pub struct Settings {
     pub hand: Hand,
 }
 
-/// What one curve's run gave.
+/// What one curve's run gave: its curve, summary and wall time (`None` when re-derived from its
+/// trials, which do not record it).
 struct Run {
     curve: Curve,
     summary: Summary,
-    seconds: f64,
+    seconds: Option<f64>,
 }
 
 /// What every curve's run shares.
@@ -225,7 +227,7 @@ impl Context<'_> {
             Run {
                 summary: Summary::of_visits(&result.trials, &visits_protocol(worlds, spec)),
                 curve: result.curve,
-                seconds,
+                seconds: Some(seconds),
             },
         );
         Ok(key)
@@ -265,24 +267,7 @@ pub fn run(
         ref hand,
     } = *settings;
     let mut done: HashMap<String, Run> = HashMap::new();
-    let mut report = String::from("# afford: the paper's figures regenerated\n\n");
-    report += &format!(
-        "Each curve: the mean attempts until success at each object position, with its 95% \
-         confidence interval, seed {seed}, attempt cap {cap} (a capped visit counts as the cap), \
-         on the simulated world of the shipped catalogue with the hand {hand_id}: nominal unless a \
-         noise level is named \
-         (level L: object position off by L × 5 mm, yaw by L × 5°, friction by L × 10 %, as \
-         standard deviations; {episodes} noisy episodes per object and grasp, one drawn \
-         per attempt). \"Mean 2-9\" averages each trial's attempts over positions 2-9, with the \
-         95% interval over trials. Regenerate with `afford figures --trials N --seed {seed} --hand {hand_id}`.\n\n",
-        hand_id = hand.id
-    );
-    if let Some(table) = worlds.get(&WorldKey::Table) {
-        report += &format!(
-            "The figure \"table\" runs in another world: {}.\n\n",
-            table.describe()
-        );
-    }
+    let table = worlds.get(&WorldKey::Table).map(Visits::describe);
     let context = Context {
         session,
         seed,
@@ -293,106 +278,32 @@ pub fn run(
         progress,
     };
     for figure in plan {
-        let mut series = Vec::new();
-        let mut rows = Vec::new();
-        match &figure.sweep {
-            None => {
-                for spec in &figure.curves {
-                    let key = context.run(spec, &mut done, &mut worlds)?;
-                    rows.push((spec.label.clone(), key.clone()));
-                    series.push(Series {
-                        label: spec.label.clone(),
-                        curve: done[&key].curve.clone(),
-                    });
-                }
-            }
-            Some(sweep) => {
-                for spec in &figure.curves {
-                    let mut points = Vec::new();
-                    for index in 0..sweep.len() {
-                        let (at, value) = sweep.at(spec, index);
-                        let key = context.run(&at, &mut done, &mut worlds)?;
-                        let run = &done[&key];
-                        rows.push((format!("{}, {value}", spec.label), key.clone()));
-                        points.push(crate::experiment::curve::Point {
-                            position: index + 1,
-                            mean: run.summary.mean,
-                            ci95_low: run.summary.low,
-                            ci95_high: run.summary.high,
-                            trials: spec.trials,
-                            cap_hits: run.curve.cap_hits(),
-                        });
-                    }
-                    series.push(Series {
-                        label: spec.label.clone(),
-                        curve: Curve { points, cap },
-                    });
-                }
-            }
+        for spec in figure_curves(figure) {
+            context.run(&spec, &mut done, &mut worlds)?;
         }
-        if figure.align_ends {
-            let longest = series
-                .iter()
-                .map(|s| s.curve.points.len())
-                .max()
-                .unwrap_or(0);
-            for s in &mut series {
-                let shift = longest - s.curve.points.len();
-                for p in &mut s.curve.points {
-                    p.position += shift;
-                }
-            }
-        }
-        let axis = match &figure.sweep {
-            None => XAxis::positions(),
-            Some(sweep) => {
-                let (label, first) = sweep.axis_label();
-                XAxis {
-                    label,
-                    first,
-                    step: 1,
-                }
-            }
-        };
-        write_atomically(
-            &out_dir.join(format!("{}.svg", figure.name)),
-            report::plot_svg_with(&figure.title, &axis, &series).as_bytes(),
-        )?;
-        let png = report::plot_png_with(&figure.title, &axis, &series, 1200, 750).map_err(|e| {
-            EngineError::Chart {
-                figure: figure.name.to_string(),
-                message: e.to_string(),
-            }
-        })?;
-        write_atomically(&out_dir.join(format!("{}.png", figure.name)), &png)?;
-        report += &format!(
-            "## {}\n\n![{}]({}.png)\n\n",
-            figure.title, figure.name, figure.name
-        );
-        report += &format!("The paper: {}\n\n", figure.paper);
-        if figure.sweep.is_none() {
-            report += &report::markdown_table(&series);
-            report += "\n";
-        }
-        report += "| curve | mean from position 2 [95% CI] | capped visits | seconds |\n\
-                   | --- | --- | --- | --- |\n";
-        for (label, key) in &rows {
-            let run = &done[key];
-            report += &format!(
-                "| {} | {:.3} [{:.3}, {:.3}] | {} | {:.1} |\n",
-                label,
-                run.summary.mean,
-                run.summary.low,
-                run.summary.high,
-                run.curve.cap_hits(),
-                run.seconds
-            );
-        }
-        report += "\n";
     }
-    report += &comparisons(plan, &done);
-    write_atomically(&out_dir.join("report.md"), report.as_bytes())?;
-    Ok(report)
+    let rendered = context.render(plan, &done, table.as_deref())?;
+    for chart in &rendered.charts {
+        write_atomically(
+            &out_dir.join(format!("{}.svg", chart.name)),
+            chart.svg.as_bytes(),
+        )?;
+        write_atomically(&out_dir.join(format!("{}.png", chart.name)), &chart.png)?;
+    }
+    write_atomically(&out_dir.join("report.md"), rendered.report.as_bytes())?;
+    Ok(rendered.report)
+}
+
+/// A figure's curves in the order they are drawn: each sweep point of each curve in turn.
+fn figure_curves(figure: &Figure) -> Vec<CurveSpec> {
+    match &figure.sweep {
+        None => figure.curves.clone(),
+        Some(sweep) => figure
+            .curves
+            .iter()
+            .flat_map(|spec| (0..sweep.len()).map(move |i| sweep.at(spec, i).0))
+            .collect(),
+    }
 }
 
 /// The beyond-the-paper targets, computed from the runs: the hybrid against the ontology in the
