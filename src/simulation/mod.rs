@@ -23,11 +23,12 @@
 //!
 //! Forces are measured, not assumed: a pad's normal force is the contact impulse over the step.
 //! The world runs at 240 Hz with 6 solver iterations, contacts stiffened to 120 Hz and rapier's
-//! simplified (per-manifold) friction. Measured on the catalogue's nine objects built through its
+//! simplified (per-manifold) friction. Measured on the catalogues' objects built through their
 //! adapter (tests/physics.rs, which fails outside the bounds in brackets): the pads press with
-//! 0.971 to 1.023 times the commanded force at the end of the squeeze [0.96, 1.04], and the
-//! least force that lifts an object is 0.971 to 1.015 times Coulomb's m (g + a) / (2 µ)
-//! [0.96, 1.025], at every region that lifts it. So friction carries up to 3 % more than 2 µ F:
+//! 0.971 to 1.023 times the commanded force at the end of the squeeze [0.96, 1.04] (the lab's
+//! nine, the Barrett pinch), and the least force that lifts an object on a straight side is 0.971
+//! to 1.015 times Coulomb's m (g + a) / (2 µ) [0.96, 1.025], for every hand that can press that
+//! force and every catalogue (the exceptions that test names aside). So friction carries up to 3 % more than 2 µ F:
 //! during the lift the contact impulse rises a few percent above the drive's force limit (the
 //! peak pad force at the threshold is 1.03 to 1.08 times it for side grasps). At rapier's game
 //! defaults (60 Hz, soft contacts) the pads sink one to two centimetres into a squeezed object.
