@@ -326,3 +326,47 @@ fn a_grasp_of_both_sets_is_one_disagreement_at_the_intersection() {
         .collect();
     assert_eq!(sources, ["CylinderMedium", "BoxLarge"]);
 }
+
+#[test]
+fn a_grasp_the_reached_rung_does_not_offer_is_no_disagreement() {
+    use Outcome::*;
+    // For the large cylinder the cascade's first guess is actionSize ∩ actionShape (bottom/large,
+    // lifted on the medium cylinder and the large box), so it never falls back to actionShape,
+    // where middle/small (lifted on the medium cylinder, failed on the large one) would be.
+    let kb = Kb::with(&[
+        ("cylinder", "medium", BOTTOM_LARGE, Success),
+        ("cylinder", "medium", MIDDLE_SMALL, Success),
+        ("box", "large", BOTTOM_LARGE, Success),
+        ("cylinder", "large", BOTTOM_LARGE, GraspError),
+        ("cylinder", "large", MIDDLE_SMALL, GraspError),
+    ]);
+    let report = report(&kb);
+    let found: Vec<(Kind, Grasp)> = report
+        .disagreements
+        .iter()
+        .map(|d| (d.kind, d.grasp))
+        .collect();
+    assert_eq!(found, [(Kind::ShapeAndSize, BOTTOM_LARGE)], "{report:?}");
+}
+
+#[test]
+fn a_type_definition_no_file_holds_is_an_error() {
+    // The learned file without its types' definitions: the shape and size rows rest on one
+    // (`CylinderLarge EquivalentTo ...`), which the report must not take from another file.
+    let kb = kb();
+    let file = file_of(&kb);
+    let kept: String = String::from_utf8_lossy(&file.text)
+        .lines()
+        .filter(|line| !line.contains("owl#equivalentClass>"))
+        .map(|line| format!("{line}\n"))
+        .collect();
+    let without = crate::ontology::load::parse_document("kb.nt", None, kept.as_bytes()).unwrap();
+    let error = disagreements(&kb.store, &kb.queries, &[&without])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("EquivalentTo ObjectType and (hasShape value")
+            && error.contains("is in no file loaded"),
+        "{error}"
+    );
+}
