@@ -11,72 +11,10 @@ use afford::catalogues::CatalogueChoice;
 use afford::session::SessionOptions;
 use afford::simulation::EpisodeConfig;
 use afford::verify::{self, Level, VerifyOptions};
-use clap::{Args, ValueEnum};
 
-use super::args::{HandArgs, Inputs, ObjectsArgs};
+use super::args::{DisagreeArgs, DisagreeFormat, FailOn, VerifyArgs, VerifyFormat};
 use super::error::CliError;
 use super::outputs::write_outputs;
-
-/// `afford verify`'s options.
-#[derive(Debug, Clone, Args)]
-pub struct VerifyArgs {
-    /// The knowledge base whose claims are re-tested (as `experiment --save-kb` writes it);
-    /// the same as --data KB.
-    #[arg(value_name = "KB")]
-    pub kb: Option<PathBuf>,
-    /// The knowledge base whose claims are re-tested.
-    #[arg(long = "data", value_name = "KB", conflicts_with = "kb")]
-    pub data: Option<PathBuf>,
-    /// Noisy episodes per claim and catalogue object (at --noise 0 the world is deterministic
-    /// and one episode is run); the default lets 0 successes in K refute a claim in a report of
-    /// up to 204 rows.
-    #[arg(long, value_name = "K", default_value_t = verify::DEFAULT_EPISODES)]
-    pub episodes: usize,
-    /// Noise level 0-3 of the re-test (0: the nominal world).
-    #[arg(long, value_name = "L", default_value = "0")]
-    pub noise: String,
-    /// Seed of the noisy episodes; refused when the knowledge base learned with it (default: a
-    /// seed it does not record, from 1000003).
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// Write the report to this file, TSV or JSON by its extension (repeatable).
-    #[arg(long = "output", short = 'o', value_name = "FILE.tsv|FILE.json")]
-    pub output: Vec<PathBuf>,
-    /// The report's form on standard output (when no --output is given).
-    #[arg(long, value_enum, default_value_t = ReportFormat::Tsv)]
-    pub format: ReportFormat,
-    /// Exit 1 when a row is at this level or worse: error (a refuted claim), warn (also weak,
-    /// undecided, marginal or untested claims) or none.
-    #[arg(long = "fail-on", value_enum, default_value_t = FailOn::Error)]
-    pub fail_on: FailOn,
-    #[command(flatten)]
-    pub objects: ObjectsArgs,
-    #[command(flatten)]
-    pub hand: HandArgs,
-    #[command(flatten)]
-    pub inputs: Inputs,
-}
-
-/// A report's form.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ReportFormat {
-    /// Tab-separated values, a header and a row per claim and object.
-    Tsv,
-    /// One JSON object.
-    Json,
-}
-
-/// The level that fails the run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FailOn {
-    /// A row at ERROR: a claim refuted (verify: by physics; disagree: by the evidence).
-    Error,
-    /// A row at WARN or ERROR (verify: also weak or untested claims; disagree: any the
-    /// interval does not set aside).
-    Warn,
-    /// Never.
-    None,
-}
 
 /// Run `afford verify`.
 pub fn verify(args: &VerifyArgs) -> Result<(), CliError> {
@@ -121,9 +59,9 @@ pub fn verify(args: &VerifyArgs) -> Result<(), CliError> {
         },
         provenance,
     )?;
-    let render = |format: ReportFormat| match format {
-        ReportFormat::Tsv => report.to_tsv(),
-        ReportFormat::Json => report.to_json(),
+    let render = |format: VerifyFormat| match format {
+        VerifyFormat::Tsv => report.to_tsv(),
+        VerifyFormat::Json => report.to_json(),
     };
     if formats.is_empty() {
         super::print(render(args.format).as_bytes());
@@ -147,42 +85,6 @@ pub fn verify(args: &VerifyArgs) -> Result<(), CliError> {
         report.test_statement()
     );
     Ok(gate("verify", args.fail_on, report.worst())?)
-}
-
-/// `afford disagree`'s options.
-#[derive(Debug, Clone, Args)]
-pub struct DisagreeArgs {
-    /// A knowledge base (as `experiment --save-kb` or `dataset --ttl` writes it; repeatable).
-    #[arg(long = "data", value_name = "KB")]
-    pub data: Vec<PathBuf>,
-    /// Knowledge bases given as arguments: the same as --data.
-    #[arg(value_name = "KB")]
-    pub kb: Vec<PathBuf>,
-    /// The report's form on standard output (when no --output is given): a block per
-    /// disagreement, or a row each.
-    #[arg(long, value_enum, default_value_t = DisagreeFormat::Table)]
-    pub format: DisagreeFormat,
-    /// Write the report to this file, TSV or JSON by its extension (repeatable).
-    #[arg(long = "output", short = 'o', value_name = "FILE.tsv|FILE.json")]
-    pub output: Vec<PathBuf>,
-    /// Exit 1 when a disagreement is at this level or worse: error (the grasp fails on the type
-    /// more often than not, by the 95 % Wilson interval), warn (any disagreement the interval
-    /// does not set aside) or none.
-    #[arg(long = "fail-on", value_enum, default_value_t = FailOn::Error)]
-    pub fail_on: FailOn,
-    #[command(flatten)]
-    pub inputs: Inputs,
-}
-
-/// A disagreement report's form on standard output.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DisagreeFormat {
-    /// A block per disagreement: the claim, the evidence, the axioms and their files.
-    Table,
-    /// Tab-separated values, a header and a row per disagreement.
-    Tsv,
-    /// One JSON object.
-    Json,
 }
 
 /// Run `afford disagree`.
@@ -217,8 +119,8 @@ pub fn disagree(args: &DisagreeArgs) -> Result<(), CliError> {
             .iter()
             .map(|(path, format)| {
                 let text = match format {
-                    ReportFormat::Tsv => report.to_tsv(),
-                    ReportFormat::Json => report.to_json(),
+                    VerifyFormat::Tsv => report.to_tsv(),
+                    VerifyFormat::Json => report.to_json(),
                 };
                 (*path, text.into_bytes())
             })
@@ -253,10 +155,10 @@ fn gate(command: &str, fail_on: FailOn, worst: Option<Level>) -> Result<(), Erro
     }
 }
 
-fn format_of(path: &Path) -> Result<ReportFormat, Error> {
+fn format_of(path: &Path) -> Result<VerifyFormat, Error> {
     match path.extension().and_then(|e| e.to_str()) {
-        Some("tsv") => Ok(ReportFormat::Tsv),
-        Some("json") => Ok(ReportFormat::Json),
+        Some("tsv") => Ok(VerifyFormat::Tsv),
+        Some("json") => Ok(VerifyFormat::Json),
         _ => Err(afford::output::OutputError::ReportFormat {
             path: path.display().to_string(),
         }
