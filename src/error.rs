@@ -101,6 +101,7 @@ impl Error {
                     | StoreError::BadRunId { .. }
                     | StoreError::RunExists { .. }
                     | StoreError::NoSuchRun { .. }
+                    | StoreError::Knowledge { .. }
             ),
         }
     }

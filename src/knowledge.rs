@@ -5,6 +5,14 @@
 //! object affords, that uses its region and force and leads to its outcome. Each is written as
 //! OWL 2 DL axioms with deterministic IRIs and labels, as triples in the learned graph, and the
 //! rules run in the same transaction: an attempt is all there or absent.
+//!
+//! The learned ontology grows with what is distinct: one action class per (object type, grasp,
+//! outcome) met (`kb:CylinderSmall-top-mediumForce-success`), written the first time, and each
+//! attempt counted as evidence (`g:attemptCount`, kept by the rules in the counts graph, see
+//! [`counts`]). The paper's reading, a class per attempt (`kb:Attempt00007`), is
+//! [`KnowledgeWriter::class_per_attempt`].
+
+pub mod counts;
 
 use crate::domain::{Grasp, Outcome};
 use crate::ontology::vocab::{
@@ -14,7 +22,7 @@ use crate::ontology::vocab::{
 use crate::rules::{RuleSet, Saturation};
 use crate::store::{Graph, KnowledgeStore, StoreError};
 use oxigraph::model::{BlankNode, Literal, NamedNode, NamedOrBlankNode, Term, Triple};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 fn iri(namespace: &str, local: &str) -> NamedNode {
     NamedNode::new_unchecked(format!("{namespace}{local}"))
@@ -72,8 +80,10 @@ impl Triples {
 /// What recording an attempt wrote.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Recorded {
-    /// The new action class.
+    /// The action class the attempt counts for.
     pub action: NamedNode,
+    /// Whether the action class was written by this attempt (else its count was replaced).
+    pub new_action: bool,
     /// The object type it was recorded against.
     pub object_type: NamedNode,
     /// What the rules inferred.
@@ -86,7 +96,18 @@ pub struct KnowledgeWriter {
     rules: RuleSet,
     attempts: usize,
     types: BTreeMap<(String, String), NamedNode>,
+    /// The action classes written so far.
+    actions: BTreeSet<NamedNode>,
+    /// A class per attempt (the paper's reading) rather than per (type, grasp, outcome).
+    per_attempt: bool,
+    /// Counts replaced since the store was last compacted ([`KnowledgeWriter::compaction_due`]).
+    replaced: usize,
 }
+
+/// Counts replaced between compactions of the store: oxigraph's in-memory store keeps every
+/// removed quad in its lists, so a lookup of the counts walks each replaced one until the store
+/// is rebuilt from its live quads.
+pub const COMPACT_EVERY: usize = 4096;
 
 impl KnowledgeWriter {
     /// A writer for a store whose learned graph is empty.
@@ -95,29 +116,50 @@ impl KnowledgeWriter {
             rules,
             attempts: 0,
             types: BTreeMap::new(),
+            actions: BTreeSet::new(),
+            per_attempt: false,
+            replaced: 0,
         }
     }
 
+    /// Write a class per attempt (`kb:Attempt00007`, the paper's reading, each counted once)
+    /// rather than one per (object type, grasp, outcome).
+    pub fn class_per_attempt(mut self, per_attempt: bool) -> Self {
+        self.per_attempt = per_attempt;
+        self
+    }
+
+    /// Whether enough counts were replaced since the last call that returned true for the store
+    /// to be compacted ([`KnowledgeStore::compacted`]); true resets the tally.
+    pub fn compaction_due(&mut self) -> bool {
+        if self.replaced >= COMPACT_EVERY {
+            self.replaced = 0;
+            return true;
+        }
+        false
+    }
+
     /// A writer that continues a learned graph already in the store (a loaded knowledge base):
-    /// the next attempt number and the known object types are read back from it.
+    /// the known object types and action classes are read back from it, and the attempts are
+    /// the sum of the counts (an action without a valid count is an error, see [`counts::read`]).
     pub fn resume(rules: RuleSet, store: &KnowledgeStore) -> Result<Self, StoreError> {
         let mut writer = KnowledgeWriter::new(rules);
-        let sub_class_of = iri(RDFS, "subClassOf");
-        let grasp = iri(GRASPING, "Grasp");
         let type_shape = iri(GRASPING, "typeShape");
         let type_size = iri(GRASPING, "typeSize");
         let mut shapes = BTreeMap::new();
         let mut sizes = BTreeMap::new();
-        for triple in store.triples(&[Graph::Learned, Graph::Inferred])? {
+        let learned = store.triples(&[Graph::Learned, Graph::Counts])?;
+        let actions = counts::read(&learned, "the knowledge base")?;
+        writer.attempts = actions.values().sum::<u64>() as usize;
+        writer.actions = actions.into_keys().collect();
+        for triple in store.triples(&[Graph::Inferred])? {
             let NamedOrBlankNode::NamedNode(subject) = &triple.subject else {
                 continue;
             };
             if !subject.as_str().starts_with(LEARNED) {
                 continue;
             }
-            if triple.predicate == sub_class_of && triple.object == Term::from(grasp.clone()) {
-                writer.attempts += 1;
-            } else if triple.predicate == type_shape {
+            if triple.predicate == type_shape {
                 shapes.insert(subject.clone(), triple.object.to_string());
             } else if triple.predicate == type_size {
                 sizes.insert(subject.clone(), triple.object.to_string());
@@ -152,6 +194,7 @@ impl KnowledgeWriter {
     pub fn reset(&mut self, store: &KnowledgeStore) -> Result<(), StoreError> {
         store.clear(Graph::Learned)?;
         store.clear(Graph::Inferred)?;
+        store.clear(Graph::Counts)?;
         self.forget();
         Ok(())
     }
@@ -161,6 +204,8 @@ impl KnowledgeWriter {
     pub fn forget(&mut self) {
         self.attempts = 0;
         self.types.clear();
+        self.actions.clear();
+        self.replaced = 0;
     }
 
     /// Perceive an object of this shape and size: the first time, add its object type.
@@ -199,18 +244,34 @@ impl KnowledgeWriter {
             None => object_type_triples(shape, size),
         };
         let number = self.attempts + 1;
-        let (action, attempt) = attempt_triples(number, &object_type, grasp, outcome);
-        triples.extend(attempt);
-        let saturation = self
-            .rules
-            .insert_and_saturate(store, &triples, Graph::Learned)?;
+        let (action, axioms) = if self.per_attempt {
+            attempt_triples(number, &object_type, grasp, outcome)
+        } else {
+            action_triples(&object_type, grasp, outcome)
+        };
+        let new_action = !self.actions.contains(&action);
+        if new_action {
+            triples.extend(axioms);
+        }
+        let saturation = self.rules.insert_marked_and_saturate(
+            store,
+            &triples,
+            &[counts::mark(&action)],
+            Graph::Learned,
+        )?;
         // Only once the transaction committed does the writer count the type and the attempt.
         self.types
             .entry((shape.as_str().to_owned(), size.as_str().to_owned()))
             .or_insert_with(|| object_type.clone());
         self.attempts = number;
+        if new_action {
+            self.actions.insert(action.clone());
+        } else {
+            self.replaced += 1;
+        }
         Ok(Recorded {
             action,
+            new_action,
             object_type,
             saturation,
         })
@@ -297,17 +358,59 @@ pub fn object_type_triples(shape: &NamedNode, size: &NamedNode) -> (NamedNode, V
     (node, t.triples)
 }
 
-/// The IRI and axioms of attempt `number`: A ⊑ Grasp ⊓ (uses value r) ⊓ (uses value f) ⊓
-/// (leadsTo value o) ⊓ (isAffordedBy some T), and T ⊑ affords some A.
+/// The IRI and axioms of attempt `number`, a class of its own (the paper's reading):
+/// A ⊑ Grasp ⊓ (uses value r) ⊓ (uses value f) ⊓ (leadsTo value o) ⊓ (isAffordedBy some T), and
+/// T ⊑ affords some A.
 pub fn attempt_triples(
     number: usize,
     object_type: &NamedNode,
     grasp: Grasp,
     outcome: Outcome,
 ) -> (NamedNode, Vec<Triple>) {
-    let name = format!("Attempt{number:05}");
-    let node = iri(LEARNED, &name);
     let type_name = local_name(object_type.as_str()).to_owned();
+    let label = format!(
+        "attempt {number}: {} grasp with {} force on {type_name} -> {}",
+        grasp.region, grasp.force, outcome
+    );
+    class_triples(
+        &format!("Attempt{number:05}"),
+        &label,
+        object_type,
+        grasp,
+        outcome,
+    )
+}
+
+/// The IRI and axioms of the action class of a (type, grasp, outcome), e.g.
+/// `kb:CylinderSmall-top-mediumForce-success`, with the same axioms as [`attempt_triples`]: every
+/// attempt of that grasp on that type with that outcome counts for it.
+pub fn action_triples(
+    object_type: &NamedNode,
+    grasp: Grasp,
+    outcome: Outcome,
+) -> (NamedNode, Vec<Triple>) {
+    let type_name = local_name(object_type.as_str()).to_owned();
+    let name = format!(
+        "{type_name}-{}-{}-{}",
+        grasp.region.individual_name(),
+        grasp.force.individual_name(),
+        outcome.individual_name()
+    );
+    let label = format!(
+        "{} grasp with {} force on {type_name} -> {}",
+        grasp.region, grasp.force, outcome
+    );
+    class_triples(&name, &label, object_type, grasp, outcome)
+}
+
+fn class_triples(
+    name: &str,
+    label: &str,
+    object_type: &NamedNode,
+    grasp: Grasp,
+    outcome: Outcome,
+) -> (NamedNode, Vec<Triple>) {
+    let node = iri(LEARNED, name);
     let mut t = Triples {
         triples: Vec::new(),
     };
@@ -320,13 +423,7 @@ pub fn attempt_triples(
     t.add(
         node.clone(),
         iri(RDFS, "label"),
-        Literal::new_language_tagged_literal_unchecked(
-            format!(
-                "attempt {number}: {} grasp with {} force on {type_name} -> {}",
-                grasp.region, grasp.force, outcome
-            ),
-            "en",
-        ),
+        Literal::new_language_tagged_literal_unchecked(label, "en"),
     );
     let pieces: [(&str, NamedNode, &str, Term); 4] = [
         (

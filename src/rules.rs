@@ -16,6 +16,8 @@ use std::collections::HashSet;
 pub const DELTA_GRAPH: &str = "https://w3id.org/afford/graph/delta";
 /// The graph the rules write their conclusions to.
 pub const NEXT_GRAPH: &str = "https://w3id.org/afford/graph/next";
+/// The one graph a rule may delete from: the attempt counts, replaced at each attempt.
+pub const COUNTS_GRAPH: &str = crate::ontology::vocab::COUNTS_GRAPH;
 
 /// Graphs a rule must never write to.
 const PROTECTED: [&str; 5] = [
@@ -159,6 +161,27 @@ impl RuleSet {
             transaction.insert(triple.as_ref().in_graph(target.as_ref()));
         }
         let saturation = self.saturate(&mut transaction, triples)?;
+        transaction.commit()?;
+        Ok(saturation)
+    }
+
+    /// As [`RuleSet::insert_and_saturate`], with `marks` put in the first round's delta only:
+    /// news for the rules (an attempt's `g:newAttempt`, which the counts rule reads) that no
+    /// graph keeps.
+    pub fn insert_marked_and_saturate(
+        &mut self,
+        store: &KnowledgeStore,
+        triples: &[Triple],
+        marks: &[Triple],
+        graph: Graph,
+    ) -> Result<Saturation, StoreError> {
+        let mut transaction = store.oxigraph().start_transaction()?;
+        let target = graph.node();
+        for triple in triples {
+            transaction.insert(triple.as_ref().in_graph(target.as_ref()));
+        }
+        let news: Vec<Triple> = triples.iter().chain(marks).cloned().collect();
+        let saturation = self.saturate(&mut transaction, &news)?;
         transaction.commit()?;
         Ok(saturation)
     }
@@ -320,7 +343,9 @@ fn steps(update: &Update) -> Result<Vec<Step>, StoreError> {
         .collect())
 }
 
-/// A rule may only insert into the `next` graph: no DELETE, no graph management, no other target.
+/// A rule may only insert into the `next` graph, or replace attempt counts in the `counts` graph
+/// (the one graph it may DELETE from: counts are evidence, not entailments): no graph
+/// management, no other target.
 fn check_rule(update: &Update) -> Result<(), StoreError> {
     let refuse = |message: String| StoreError::RuleRefused {
         source_name: update.source_name.clone(),
@@ -331,7 +356,7 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         .map_err(|e| StoreError::syntax(&update.source_name, &update.text, &e))?;
     let only_insert = |found: &str| {
         refuse(format!(
-            "a rule may only INSERT into GRAPH afford:next; found {found}"
+            "a rule may only INSERT into GRAPH afford:next (or DELETE and INSERT in GRAPH afford:counts); found {found}"
         ))
     };
     for operation in &parsed.operations {
@@ -342,16 +367,27 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
                 using,
                 ..
             } => {
-                if !delete.is_empty() {
-                    return Err(only_insert("DELETE"));
-                }
                 if using.is_some() {
                     return Err(only_insert("USING"));
+                }
+                for quad in delete {
+                    let in_counts = matches!(&quad.graph_name,
+                        GraphNamePattern::NamedNode(graph) if graph.as_str() == COUNTS_GRAPH);
+                    if !in_counts {
+                        return Err(refuse(format!(
+                            "a rule may DELETE only from GRAPH afford:counts (<{COUNTS_GRAPH}>); found DELETE {}",
+                            match &quad.graph_name {
+                                GraphNamePattern::NamedNode(graph) =>
+                                    format!("in <{}>", graph.as_str()),
+                                _ => "outside it".to_owned(),
+                            }
+                        )));
+                    }
                 }
                 insert
             }
             GraphUpdateOperation::InsertData { .. } => return Err(only_insert("INSERT DATA")),
-            GraphUpdateOperation::DeleteData { .. } => return Err(only_insert("DELETE")),
+            GraphUpdateOperation::DeleteData { .. } => return Err(only_insert("DELETE DATA")),
             GraphUpdateOperation::Load { .. } => return Err(only_insert("LOAD")),
             GraphUpdateOperation::Clear { .. } => return Err(only_insert("CLEAR")),
             GraphUpdateOperation::Create { .. } => return Err(only_insert("CREATE")),
@@ -359,7 +395,8 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         };
         for quad in insert {
             match &quad.graph_name {
-                GraphNamePattern::NamedNode(graph) if graph.as_str() == NEXT_GRAPH => {}
+                GraphNamePattern::NamedNode(graph)
+                    if graph.as_str() == NEXT_GRAPH || graph.as_str() == COUNTS_GRAPH => {}
                 GraphNamePattern::NamedNode(graph) if PROTECTED.contains(&graph.as_str()) => {
                     return Err(refuse(format!(
                         "a rule may not write into <{}>: expected INSERT {{ GRAPH afford:next {{ ... }} }}",
@@ -392,9 +429,10 @@ mod tests {
     fn shipped_rules_load_in_order() {
         let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
         let names = rules.names();
-        assert_eq!(names.len(), 7);
+        assert_eq!(names.len(), 8);
         assert!(names[0].ends_with("10_object_type_index.ru"));
         assert!(names[6].ends_with("70_diagnosis.ru"));
+        assert!(names[7].ends_with("80_attempt_counts.ru"));
     }
 
     #[test]
@@ -469,11 +507,37 @@ mod tests {
     fn a_rule_that_deletes_is_refused() {
         let text = "DELETE WHERE { ?s ?p ?o }";
         let update = Update::parse("delete.ru", text).unwrap();
+        assert_eq!(
+            check_rule(&update).unwrap_err().to_string(),
+            format!(
+                "delete.ru: a rule may DELETE only from GRAPH afford:counts (<{COUNTS_GRAPH}>); found DELETE outside it"
+            )
+        );
+        let text = format!(
+            "DELETE {{ GRAPH <{}> {{ ?s ?p ?o }} }} WHERE {{ GRAPH <{DELTA_GRAPH}> {{ ?s ?p ?o }} }}",
+            crate::ontology::vocab::INFERRED_GRAPH
+        );
+        let update = Update::parse("delete.ru", &text).unwrap();
         assert!(
             check_rule(&update)
                 .unwrap_err()
                 .to_string()
-                .contains("DELETE")
+                .contains("found DELETE in <https://w3id.org/afford/graph/inferred>")
         );
+    }
+
+    #[test]
+    fn a_rule_may_replace_counts() {
+        let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
+        let counts = rules.triggers(7);
+        assert_eq!(counts.len(), 1);
+        assert_eq!(
+            counts[0].predicates,
+            vec![NamedNode::new_unchecked(format!(
+                "{}newAttempt",
+                crate::ontology::vocab::GRASPING
+            ))]
+        );
+        assert!(counts[0].analysed);
     }
 }

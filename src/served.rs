@@ -86,7 +86,7 @@ pub fn push(session: &Session, endpoint: &Endpoint, target: &PushTarget) -> Resu
     );
     // The ontology as the template holds it: its blank nodes are those its entailment names.
     let ontology = template.triples(&[Graph::Ontology])?;
-    let knowledge = session.store.triples(&[Graph::Learned])?;
+    let knowledge = session.store.triples(&[Graph::Learned, Graph::Counts])?;
     let (knowledge, drawn) = canonical_together(knowledge, drawn);
     endpoint.put_graph(&Graph::Ontology.node(), &ontology)?;
     endpoint.put_graph(&Graph::Entailed.node(), &ontology_entailed)?;

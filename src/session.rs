@@ -455,7 +455,7 @@ impl Session {
         }
         let store = KnowledgeStore::new();
         store.load_documents(&documents, Graph::Ontology)?;
-        store.load_documents(&data, Graph::Learned)?;
+        store.load_knowledge(&data)?;
         let queries = query_source(options.queries.as_deref(), &options.ontology);
         sources.queries = queries.folder.clone();
         sources.ontology = documents.iter().map(|d| d.source_name.clone()).collect();

@@ -62,7 +62,10 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                     given: args.seed,
                 });
             }
-            Some((position, session.store.triples(&[Graph::Learned])?))
+            Some((
+                position,
+                session.store.triples(&[Graph::Learned, Graph::Counts])?,
+            ))
         }
     };
     let protocol =

@@ -87,9 +87,14 @@ fn dispatch(command: Command, verbose: bool) -> Result<(), CliError> {
             let graphs: &[Graph] = if only_inferred {
                 &[Graph::Inferred]
             } else if without_inferred {
-                &[Graph::Ontology, Graph::Learned]
+                &[Graph::Ontology, Graph::Learned, Graph::Counts]
             } else {
-                &[Graph::Ontology, Graph::Learned, Graph::Inferred]
+                &[
+                    Graph::Ontology,
+                    Graph::Learned,
+                    Graph::Counts,
+                    Graph::Inferred,
+                ]
             };
             run_export(&out, &data, graphs, &server, &inputs)
         }

@@ -95,7 +95,7 @@ pub fn knowledge_bytes(
     }
     let at = header.len();
     let mut triples = header;
-    triples.extend(store.triples(&[Graph::Learned])?);
+    triples.extend(store.triples(&[Graph::Learned, Graph::Counts])?);
     afford::store::sort_triples(&mut triples[at..]);
     graph_bytes(&triples, path, "the knowledge base")
 }

@@ -329,9 +329,12 @@ pub fn resume(
     rules: RuleSet,
     saved: Vec<Triple>,
 ) -> Result<KnowledgeWriter, Error> {
-    let learned = learned_part(saved);
+    let (counts, learned): (Vec<Triple>, Vec<Triple>) = learned_part(saved)
+        .into_iter()
+        .partition(crate::knowledge::counts::is_count);
     let mut rules = rules;
     store.insert_triples(&learned, Graph::Learned)?;
+    store.insert_triples(&counts, Graph::Counts)?;
     rules.saturate_graphs(store, &[Graph::Learned])?;
     Ok(KnowledgeWriter::resume(rules, store)?)
 }

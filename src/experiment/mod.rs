@@ -270,6 +270,10 @@ impl TrialRunner<'_> {
                 )?;
                 // Linked to a server: the attempt and its rules' conclusions, as one update.
                 self.store.publish()?;
+                if self.writer.compaction_due() {
+                    // Replaced counts stay in the store's lists until it is rebuilt.
+                    self.store = self.store.compacted()?;
+                }
                 let recorded = looked_up.elapsed();
                 in_attempts += recorded + (looked_up - started);
                 let rules = self.writer.rules().saturating() - rules_before;

@@ -26,6 +26,9 @@ pub const INFERRED_GRAPH: &str = "https://w3id.org/afford/graph/inferred";
 /// Named graph holding what the ontology entails, computed once at load (queries/entailment/):
 /// the closures the per-attempt rules look up instead of walking.
 pub const ENTAILED_GRAPH: &str = "https://w3id.org/afford/graph/entailed";
+/// Named graph holding the attempt counts (`g:attemptCount`), kept by queries/rules/80: evidence,
+/// replaced at each attempt, and not an OWL entailment (the DL check leaves it out).
+pub const COUNTS_GRAPH: &str = "https://w3id.org/afford/graph/counts";
 
 /// OWL namespace.
 pub const OWL: &str = "http://www.w3.org/2002/07/owl#";

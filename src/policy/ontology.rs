@@ -13,7 +13,7 @@ use super::{Choice, Policy, Situation};
 use crate::domain::Grasp;
 use crate::error::Error;
 use crate::store::queries::QuerySource;
-use crate::store::{KnowledgeStore, Query};
+use crate::store::{KnowledgeStore, Query, StoreError};
 use oxigraph::model::{NamedNode, Term};
 use oxigraph::sparql::QuerySolution;
 use rand::prelude::*;
@@ -43,8 +43,8 @@ impl Evidence {
     }
 
     /// The sets from the rows of queries/policy/ontology_evidence.rq (rows without a grasp value
-    /// are skipped).
-    fn from_rows(rows: &[QuerySolution]) -> Evidence {
+    /// are skipped); each row's ?attempts (its action's count) adds to the related attempts.
+    fn from_rows(rows: &[QuerySolution], source_name: &str) -> Result<Evidence, StoreError> {
         let flag = |row: &QuerySolution, name: &str| matches!(row.get(name), Some(Term::Literal(l)) if l.value() == "true");
         let mut evidence = Evidence::default();
         for row in rows {
@@ -54,7 +54,21 @@ impl Evidence {
             let success = flag(row, "success");
             let same_type = flag(row, "sameType");
             if flag(row, "sameShape") || flag(row, "sameSize") {
-                evidence.related_attempts += 1;
+                let count = match row.get("attempts") {
+                    Some(Term::Literal(literal)) => literal.value().parse::<usize>().ok(),
+                    _ => None,
+                };
+                let Some(count) = count else {
+                    return Err(StoreError::UnexpectedResult {
+                        source_name: source_name.to_owned(),
+                        message: format!(
+                            "grasp {grasp}: expected a count in ?attempts, found {}",
+                            row.get("attempts")
+                                .map_or("nothing".to_owned(), Term::to_string)
+                        ),
+                    });
+                };
+                evidence.related_attempts += count;
             }
             let sets = [
                 (success && same_type, &mut evidence.known),
@@ -68,7 +82,7 @@ impl Evidence {
                 }
             }
         }
-        evidence
+        Ok(evidence)
     }
 }
 
@@ -95,7 +109,7 @@ impl EvidenceQuery {
         size: &NamedNode,
     ) -> Result<Evidence, Error> {
         let rows = rows_about(store, &self.query, shape, size, &[])?;
-        Ok(Evidence::from_rows(&rows))
+        Ok(Evidence::from_rows(&rows, &self.query.source_name)?)
     }
 }
 

@@ -13,7 +13,9 @@ mod syntax;
 mod transaction_tests;
 
 use crate::ontology::load::{Document, Position};
-use crate::ontology::vocab::{self, ENTAILED_GRAPH, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH};
+use crate::ontology::vocab::{
+    self, COUNTS_GRAPH, ENTAILED_GRAPH, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH,
+};
 use oxigraph::io::{RdfFormat, RdfSerializer};
 use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Term, Triple};
 use oxigraph::sparql::{
@@ -34,6 +36,9 @@ pub enum Graph {
     /// What the ontology entails, computed once at load by queries/entailment/ (class
     /// memberships through subclass chains, inverse properties both ways).
     Entailed,
+    /// How many attempts each learned action stands for (`g:attemptCount`), kept by the rules:
+    /// evidence, not OWL.
+    Counts,
 }
 
 impl Graph {
@@ -44,6 +49,7 @@ impl Graph {
             Graph::Learned => LEARNED_GRAPH,
             Graph::Inferred => INFERRED_GRAPH,
             Graph::Entailed => ENTAILED_GRAPH,
+            Graph::Counts => COUNTS_GRAPH,
         }
     }
 
@@ -142,6 +148,15 @@ pub enum StoreError {
         run: String,
         /// The runs the server's index lists.
         known: String,
+    },
+    /// Saved knowledge that cannot be read as afford wrote it (an action without its count, a
+    /// count that is no positive integer).
+    #[error("{source_name}: {message}")]
+    Knowledge {
+        /// The file (or what was read).
+        source_name: String,
+        /// What is wrong and what was expected.
+        message: String,
     },
     /// Serialising the store failed.
     #[error("{source_name}: cannot write: {error}")]
@@ -370,6 +385,49 @@ impl KnowledgeStore {
         }
         transaction.commit()?;
         Ok(())
+    }
+
+    /// Saved knowledge into the learned graph, its attempt counts (`g:attemptCount`) into the
+    /// counts graph, in one transaction; each document's counts are checked first
+    /// ([`crate::knowledge::counts::read`]): a missing or malformed count loads nothing.
+    pub fn load_knowledge(&self, documents: &[Document]) -> Result<(), StoreError> {
+        for document in documents {
+            crate::knowledge::counts::read(&document.triples, &document.source_name)?;
+        }
+        let learned = Graph::Learned.node();
+        let counts = Graph::Counts.node();
+        let mut transaction = self.store.start_transaction()?;
+        for document in documents {
+            for triple in &document.triples {
+                let graph = if crate::knowledge::counts::is_count(triple) {
+                    &counts
+                } else {
+                    &learned
+                };
+                transaction.insert(triple.as_ref().in_graph(graph.as_ref()));
+            }
+        }
+        transaction.commit()?;
+        Ok(())
+    }
+
+    /// The same quads in a new store, linked to the same server: oxigraph's in-memory store
+    /// keeps every removed quad (and every version of a re-added one) in the lists its lookups
+    /// walk, so a store whose counts were replaced many times is rebuilt from its live quads.
+    /// The quads go in in their original order, so every query lists its rows as before.
+    pub fn compacted(&self) -> Result<Self, StoreError> {
+        let mut quads = self
+            .store
+            .iter()
+            .collect::<Result<Vec<oxigraph::model::Quad>, _>>()?;
+        // The store lists its newest quad first.
+        quads.reverse();
+        let compacted = KnowledgeStore {
+            store: Store::new()?,
+            remote: self.remote.clone(),
+        };
+        compacted.insert_quads(&quads)?;
+        Ok(compacted)
     }
 
     /// Add quads (a template's, graphs and all) in one transaction.

@@ -38,7 +38,7 @@ pub fn kind_iri(kind: Graph) -> Option<NamedNode> {
     match kind {
         Graph::Learned => Some(term("Learned")),
         Graph::Inferred => Some(term("Inferred")),
-        Graph::Ontology | Graph::Entailed => None,
+        Graph::Ontology | Graph::Entailed | Graph::Counts => None,
     }
 }
 
