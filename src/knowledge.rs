@@ -564,15 +564,19 @@ mod tests {
         let recorded = writer
             .record(&store, &g("cylinder"), &g("small"), grasp, Outcome::Success)
             .unwrap();
-        assert_eq!(recorded.action.as_str(), format!("{LEARNED}Attempt00001"));
+        assert_eq!(
+            recorded.action.as_str(),
+            format!("{LEARNED}CylinderSmall-top-mediumForce-success")
+        );
         assert!(ask(
             &store,
-            "kb:Attempt00001 g:actionRegion g:top ; g:actionForce g:mediumForce ; \
-             g:actionOutcome g:success ; rdfs:subClassOf g:SuccessfulAction"
+            "kb:CylinderSmall-top-mediumForce-success g:actionRegion g:top ; \
+             g:actionForce g:mediumForce ; g:actionOutcome g:success ; \
+             rdfs:subClassOf g:SuccessfulAction"
         ));
         assert!(ask(
             &store,
-            "kb:CylinderSmall g:affordsAction kb:Attempt00001"
+            "kb:CylinderSmall g:affordsAction kb:CylinderSmall-top-mediumForce-success"
         ));
         assert!(recorded.saturation.rounds >= 2);
         let failed = writer
@@ -584,15 +588,105 @@ mod tests {
                 Outcome::PositionError,
             )
             .unwrap();
-        assert_eq!(failed.action.as_str(), format!("{LEARNED}Attempt00002"));
+        let name = "CylinderSmall-bottom-largeForce-positionError";
+        assert_eq!(failed.action.as_str(), format!("{LEARNED}{name}"));
         assert!(ask(
             &store,
-            "kb:Attempt00002 rdfs:subClassOf g:FailedAction"
+            &format!("kb:{name} rdfs:subClassOf g:FailedAction")
         ));
         assert!(!ask(
             &store,
-            "kb:Attempt00002 rdfs:subClassOf g:SuccessfulAction"
+            &format!("kb:{name} rdfs:subClassOf g:SuccessfulAction")
         ));
+    }
+
+    fn count_of(store: &KnowledgeStore, action: &NamedNode) -> Vec<Term> {
+        store
+            .triples(&[Graph::Counts])
+            .unwrap()
+            .into_iter()
+            .filter(|t| t.subject == NamedOrBlankNode::from(action.clone()))
+            .map(|t| t.object)
+            .collect()
+    }
+
+    #[test]
+    fn attempts_of_one_action_are_counted_not_written_again() {
+        let (store, mut writer, _) = setup();
+        let grasp = Grasp::new(Region::Top, Force::Medium);
+        let cylinder = (g("cylinder"), g("small"));
+        let first = writer
+            .record(&store, &cylinder.0, &cylinder.1, grasp, Outcome::Success)
+            .unwrap();
+        assert!(first.new_action);
+        let (learned, inferred) = (
+            store.len(Graph::Learned).unwrap(),
+            store.len(Graph::Inferred).unwrap(),
+        );
+        for _ in 0..4 {
+            let again = writer
+                .record(&store, &cylinder.0, &cylinder.1, grasp, Outcome::Success)
+                .unwrap();
+            assert!(!again.new_action);
+            assert_eq!(again.action, first.action);
+        }
+        // The learned and inferred graphs stand still; one count, replaced, says 5.
+        assert_eq!(store.len(Graph::Learned).unwrap(), learned);
+        assert_eq!(store.len(Graph::Inferred).unwrap(), inferred);
+        assert_eq!(
+            count_of(&store, &first.action),
+            vec![Term::from(Literal::from(5_i64))]
+        );
+        assert_eq!(writer.attempts(), 5);
+        // Nothing is left in the delta: the mark lives there for one round only.
+        assert_eq!(
+            store
+                .oxigraph()
+                .quads_for_pattern(
+                    None,
+                    None,
+                    None,
+                    Some(
+                        NamedNode::new_unchecked(crate::rules::DELTA_GRAPH)
+                            .as_ref()
+                            .into()
+                    )
+                )
+                .count(),
+            0
+        );
+        // A compacted store holds the same quads.
+        let compacted = store.compacted().unwrap();
+        let quads = |s: &KnowledgeStore| {
+            let mut all: Vec<String> = s
+                .oxigraph()
+                .iter()
+                .map(|q| q.unwrap().to_string())
+                .collect();
+            all.sort();
+            all
+        };
+        assert_eq!(quads(&compacted), quads(&store));
+    }
+
+    #[test]
+    fn the_papers_reading_writes_a_class_per_attempt_counted_once() {
+        let (store, writer) = empty_for_tests();
+        let mut writer = writer.class_per_attempt(true);
+        let grasp = Grasp::new(Region::Top, Force::Medium);
+        for number in 1..=2 {
+            let recorded = writer
+                .record(&store, &g("cylinder"), &g("small"), grasp, Outcome::Success)
+                .unwrap();
+            assert_eq!(
+                recorded.action.as_str(),
+                format!("{LEARNED}Attempt{number:05}")
+            );
+            assert_eq!(
+                count_of(&store, &recorded.action),
+                vec![Term::from(Literal::from(1_i64))]
+            );
+        }
     }
 
     #[test]
@@ -672,8 +766,25 @@ mod tests {
                 Outcome::Success,
             )
             .unwrap();
+        writer
+            .record(
+                &store,
+                &g("box"),
+                &g("large"),
+                Grasp::new(Region::Middle, Force::Large),
+                Outcome::Success,
+            )
+            .unwrap();
         let resumed = KnowledgeWriter::resume(writer.rules().clone(), &store).unwrap();
-        assert_eq!(resumed.attempts(), 1);
+        assert_eq!(resumed.attempts(), 2);
+        assert_eq!(resumed.actions.len(), 1);
+        // Without its count, the knowledge base is refused.
+        store.clear(Graph::Counts).unwrap();
+        let error = KnowledgeWriter::resume(writer.rules().clone(), &store)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(error.contains("has no g:attemptCount"), "{error}");
         assert_eq!(
             resumed
                 .object_type(&g("box"), &g("large"))

@@ -51,7 +51,7 @@ fn an_axiom_no_file_holds_is_an_error() {
     let error = disagreements(&kb.store, &kb.queries, &[]).unwrap_err();
     assert!(
         error.to_string().contains(
-            "the axiom CylinderSmall SubClassOf affords some Attempt00002 is in no file loaded"
+            "the axiom CylinderSmall SubClassOf affords some CylinderSmall-middle-smallForce-success is in no file loaded"
         ),
         "{error}"
     );
@@ -116,8 +116,8 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
     assert_eq!(
         texts,
         [
-            "CylinderSmall SubClassOf affords some Attempt00002",
-            "Attempt00002 SubClassOf leadsTo value success"
+            "CylinderSmall SubClassOf affords some CylinderSmall-middle-smallForce-success",
+            "CylinderSmall-middle-smallForce-success SubClassOf leadsTo value success"
         ]
     );
     assert!(own.axioms.iter().all(|a| a.location.starts_with("kb.nt:")));
@@ -142,8 +142,8 @@ fn each_kind_is_found_with_its_counts_sources_and_axioms() {
         texts,
         [
             "CylinderLarge EquivalentTo ObjectType and (hasShape value cylinder) and (hasSize value large)",
-            "CylinderMedium SubClassOf affords some Attempt00004",
-            "Attempt00004 SubClassOf leadsTo value success"
+            "CylinderMedium SubClassOf affords some CylinderMedium-bottom-largeForce-success",
+            "CylinderMedium-bottom-largeForce-success SubClassOf leadsTo value success"
         ]
     );
     // The size-level one: middle/small held the small cylinder, not the small box.
@@ -269,15 +269,15 @@ fn renderings_name_the_claim_evidence_and_axioms() {
     );
     assert!(row[11].starts_with("kb.nt:"), "{}", row[11]);
     assert!(
-        row[12].starts_with("CylinderMedium SubClassOf affords some Attempt00004 [kb.nt:")
-            && row[12].contains("; Attempt00004 SubClassOf leadsTo value success [kb.nt:"),
+        row[12].starts_with("CylinderMedium SubClassOf affords some CylinderMedium-bottom-largeForce-success [kb.nt:")
+            && row[12].contains("; CylinderMedium-bottom-largeForce-success SubClassOf leadsTo value success [kb.nt:"),
         "{}",
         row[12]
     );
     let table = report.to_table();
     assert!(
         table.starts_with(
-            "WARN type CylinderSmall affords middle/small (known successful grasp of the type, which also failed on it)\n  evidence: 1 of 3 attempts succeeded, 95 % Wilson interval [0.061, 0.792]\n  axiom:    CylinderSmall SubClassOf affords some Attempt00002    in kb.nt:"
+            "WARN type CylinderSmall affords middle/small (known successful grasp of the type, which also failed on it)\n  evidence: 1 of 3 attempts succeeded, 95 % Wilson interval [0.061, 0.792]\n  axiom:    CylinderSmall SubClassOf affords some CylinderSmall-middle-smallForce-success    in kb.nt:"
         ),
         "{table}"
     );
@@ -287,7 +287,7 @@ fn renderings_name_the_claim_evidence_and_axioms() {
     assert_eq!(json["rows"][1]["interval"][1], 0.793);
     assert_eq!(
         json["rows"][0]["axioms"][1]["subject"],
-        learned("Attempt00002")
+        learned("CylinderSmall-middle-smallForce-success")
     );
 }
 

@@ -54,6 +54,7 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
     "rules/50_successful_actions.ru",
     "rules/60_affordances.ru",
     "rules/70_diagnosis.ru",
+    "rules/80_attempt_counts.ru",
 ];
 
 /// Where the engine's SPARQL comes from.

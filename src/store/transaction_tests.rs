@@ -53,7 +53,7 @@ fn rules_that_fail_last() -> RuleSet {
     )
     .unwrap();
     let rules = RuleSet::load(&QuerySource::from_folder(dir.path())).unwrap();
-    assert_eq!(rules.names().len(), 8, "{:?}", rules.names());
+    assert_eq!(rules.names().len(), 9, "{:?}", rules.names());
     rules
 }
 
