@@ -61,6 +61,9 @@ pub struct PolicyOptions {
     pub switch: usize,
     /// Hybrid: use the failure diagnosis.
     pub diagnosis: bool,
+    /// The knowledge writer: a class per attempt (the paper's reading) rather than one per
+    /// (object type, grasp, outcome) met; decisions are the same.
+    pub class_per_attempt: bool,
 }
 
 impl Default for PolicyOptions {
@@ -72,6 +75,7 @@ impl Default for PolicyOptions {
             no_repeat: false,
             switch: crate::policy::hybrid::DEFAULT_SWITCH,
             diagnosis: true,
+            class_per_attempt: false,
         }
     }
 }
@@ -137,7 +141,7 @@ impl RunnerFactory<'_> {
         let rules = RuleSet::load(self.queries)?;
         Ok(TrialRunner {
             store: fresh()?,
-            writer: KnowledgeWriter::new(rules),
+            writer: KnowledgeWriter::new(rules).class_per_attempt(self.options.class_per_attempt),
             policy: self.policy()?,
             fresh_store: Some(Box::new(fresh)),
             timings: Default::default(),

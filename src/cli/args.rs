@@ -392,6 +392,10 @@ pub struct LifelongArgs {
     /// the order it stopped at, are read from it).
     #[arg(long = "data", value_name = "KB")]
     pub data: Option<PathBuf>,
+    /// Write an OWL class per attempt (kb:Attempt00007, the paper's reading) rather than one
+    /// per (object type, grasp, outcome) met with its attempts counted; decisions are the same.
+    #[arg(long)]
+    pub class_per_attempt: bool,
 }
 
 /// The protocols of `experiment`.

@@ -125,7 +125,8 @@ pub fn experiment(args: ExperimentArgs, inputs: &Inputs) -> Result<(), CliError>
                 let start = match &saved {
                     Some((position, triples)) => {
                         let rules = runner.writer.rules().clone();
-                        runner.writer = lifelong::resume(&runner.store, rules, triples.clone())?;
+                        runner.writer = lifelong::resume(&runner.store, rules, triples.clone())?
+                            .class_per_attempt(args.lifelong.class_per_attempt);
                         *position
                     }
                     None => Position {

@@ -94,6 +94,7 @@ pub(super) fn experiment_world(
     let options = PolicyOptions {
         switch: args.hybrid.switch,
         diagnosis: !args.hybrid.no_diagnosis,
+        class_per_attempt: args.lifelong.class_per_attempt,
         ..policy_options(args.literal, &args.voting)?
     };
     let pool = rayon::ThreadPoolBuilder::new()
