@@ -168,8 +168,12 @@ fn one_short_out_flag_and_functional_syntax_that_exports_byte_identically() {
         &a[..800]
     );
     assert!(
-        a.contains("SubClassOf(kb:Attempt00001"),
-        "the learned attempts are exported"
+        a.contains("SubClassOf(kb:BoxMedium-bottom-mediumForce-positionError "),
+        "the learned actions are exported"
+    );
+    assert!(
+        a.contains("AnnotationAssertion(g:attemptCount kb:BoxMedium-bottom-mediumForce-positionError \"1\"^^xsd:integer)"),
+        "with their counts"
     );
     // What was written reads back as a whole ontology.
     let check = afford_in(dir.path(), &["check", "a.ofn"]);

@@ -100,7 +100,7 @@ fn a_shape_level_generalisation_one_size_refutes_is_listed() {
         "https://w3id.org/afford/grasping#",
     );
     let row = format!(
-        "{kb}BoxLarge,{g}box,{g}large,{g}above,{g}smallForce,1,0,same shape,{kb}BoxMedium,1,1,{kb}Attempt00126"
+        "{kb}BoxLarge,{g}box,{g}large,{g}above,{g}smallForce,1,0,same shape,{kb}BoxMedium,1,1,{kb}BoxMedium-above-smallForce-success"
     );
     assert!(run.stdout.lines().any(|l| l == row), "{}", run.stdout);
     assert_eq!(run.stdout.lines().count(), 71);

@@ -101,13 +101,31 @@ fn a_lifetime_learns_below_random_and_writes_its_windows_and_chart() {
         "{text}"
     );
     assert!(rows[1..].iter().all(|r| r.2 == 1.0 && r.6 == 0), "{text}");
-    // Main's representation: a class per attempt and one per object type (273 attempts, 9 types).
+    // A class per distinct (type, grasp, outcome) and one per object type: 12 actions and 9
+    // types for 273 attempts.
     assert!(
         run.stdout
-            .contains("knowledge: 6522 learned triples, 282 learned classes, after 273 attempts"),
+            .contains("knowledge: 519 learned triples, 21 learned classes, after 273 attempts"),
         "{}",
         run.stdout
     );
+    // The paper's reading, a class per attempt, decides the same.
+    let per_attempt = outputs.path("per_attempt.csv");
+    let paper = lifelong(
+        "voting",
+        "30",
+        "27",
+        &["-o", &per_attempt, "--class-per-attempt"],
+    );
+    ok(&paper);
+    assert!(
+        paper
+            .stdout
+            .contains("knowledge: 6522 learned triples, 282 learned classes, after 273 attempts"),
+        "{}",
+        paper.stdout
+    );
+    assert_eq!(std::fs::read_to_string(&per_attempt).unwrap(), text);
     let chart = std::fs::read_to_string(&svg).unwrap();
     assert!(
         chart.starts_with("<svg"),

@@ -3,8 +3,10 @@
 //!
 //! The rules run in the local in-memory store as they always do (so an experiment's results do
 //! not depend on the server); after each attempt, what the attempt added to the local learned
-//! and inferred graphs (its axioms and the rules' conclusions) is sent as ONE `INSERT DATA`
-//! request, which the server applies whole or not at all. Nothing is ever deleted on the server.
+//! and inferred graphs (its axioms and the rules' conclusions) is sent as ONE request, which the
+//! server applies whole or not at all: `INSERT DATA` of the new quads and, when the attempt
+//! replaced an action's count, `DELETE DATA` of the stale count before it. Nothing else is ever
+//! deleted on the server.
 
 use super::Endpoint;
 use super::index::{self, GRAPH_BASE};
@@ -15,7 +17,7 @@ use oxigraph::model::{
     BlankNode, GraphName, GraphNameRef, NamedNode, NamedOrBlankNode, Quad, Term, Triple,
 };
 use oxigraph::store::Store;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex};
 
@@ -99,6 +101,9 @@ struct State {
     /// Their blank nodes: a server gives each update's blank nodes fresh names, so a later
     /// triple that named one of them would lose its link (refused rather than sent wrong).
     blanks: HashSet<BlankNode>,
+    /// The count on the server of each action (the local quad last sent): replaced there in
+    /// the same request as the attempt, so the server holds one count per action.
+    counts: HashMap<NamedOrBlankNode, Quad>,
 }
 
 impl Remote {
@@ -124,6 +129,7 @@ impl Remote {
         state.trial = trial;
         state.sent.clear();
         state.blanks.clear();
+        state.counts.clear();
     }
 
     /// The graphs the store's queries read on the server, when they read there.
@@ -139,7 +145,7 @@ impl Remote {
         let trial = state.trial;
         let prefix = self.graphs.prefix(trial, self.robot);
         let mut new = Vec::new();
-        for graph in [Graph::Learned, Graph::Inferred] {
+        for graph in [Graph::Learned, Graph::Inferred, Graph::Counts] {
             let node = graph.node();
             for quad in store.quads_for_pattern(
                 None,
@@ -169,12 +175,35 @@ impl Remote {
             });
         }
         let (learned, inferred) = (self.graphs.learned(trial), self.graphs.inferred(trial));
-        let mut text = String::from("INSERT DATA {\n");
+        // A count replaced locally is replaced on the server, in the same request: the stale
+        // count deleted, the new one inserted (into the learned graph there, beside its action).
+        let counts_graph = GraphName::NamedNode(Graph::Counts.node());
+        let stale: Vec<&Quad> = new
+            .iter()
+            .filter(|q| q.graph_name == counts_graph)
+            .filter_map(|q| state.counts.get(&q.subject))
+            .collect();
+        let mut text = String::new();
+        if !stale.is_empty() {
+            let _ = writeln!(text, "DELETE DATA {{\nGRAPH {learned} {{");
+            for quad in &stale {
+                let _ = writeln!(
+                    text,
+                    "{} .",
+                    renamed(&Triple::from((*quad).clone()), &prefix)
+                );
+            }
+            text.push_str("}\n} ;\n");
+        }
+        text.push_str("INSERT DATA {\n");
         for (graph, target) in [(Graph::Learned, &learned), (Graph::Inferred, &inferred)] {
             let local = GraphName::NamedNode(graph.node());
             let triples: Vec<Triple> = new
                 .iter()
-                .filter(|q| q.graph_name == local)
+                .filter(|q| {
+                    q.graph_name == local
+                        || (graph == Graph::Learned && q.graph_name == counts_graph)
+                })
                 .map(|q| renamed(&Triple::from(q.clone()), &prefix))
                 .collect();
             if triples.is_empty() {
@@ -200,6 +229,11 @@ impl Remote {
         let count = new.len();
         let blanks: Vec<BlankNode> = new.iter().flat_map(blank_nodes).cloned().collect();
         state.blanks.extend(blanks);
+        for quad in new.iter().filter(|q| q.graph_name == counts_graph) {
+            if let Some(old) = state.counts.insert(quad.subject.clone(), quad.clone()) {
+                state.sent.remove(&old);
+            }
+        }
         state.sent.extend(new);
         Ok(count)
     }
