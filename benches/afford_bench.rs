@@ -1,5 +1,6 @@
 //! `cargo bench`: prints the figures the issues set targets for, measured on this machine.
 //!
+//! - history: a vote, an evidence read and a recorded attempt over 10^2, 10^4, 10^6 attempts;
 //! - rules: time to record one attempt (writer + rules to a fixpoint), target ≤ 100 µs;
 //! - ontology choice: one evidence query and decision;
 //! - plan: each policy query's best time and the part of it oxigraph spends planning;
@@ -129,6 +130,10 @@ fn main() {
                 "plan {path}: best of 300 on a 30-attempt knowledge base: {best_total:.1} µs, of which planning {best_planning:.1} µs"
             );
         }
+    }
+
+    if wanted("history") {
+        history(&session, &documents, &queries);
     }
 
     if wanted("dataset") {
@@ -268,6 +273,117 @@ fn main() {
         }
         println!(
             "experiment: peak RSS of the whole bench process so far (VmHWM): {}",
+            peak_rss()
+        );
+    }
+}
+
+/// One vote, one ontology evidence read and one recorded attempt over knowledge bases of
+/// 10^2, 10^4 and 10^6 attempts (AFFORD_BENCH_HISTORY=10000 stops earlier), each built through
+/// the writer and the rules as an experiment builds it: random objects of the catalogue, random
+/// grasps, outcomes drawn with a seeded generator, the store compacted when the writer says.
+fn history(
+    session: &Session,
+    documents: &[afford::ontology::load::Document],
+    queries: &QuerySource,
+) {
+    use rand::{RngExt, SeedableRng};
+    let largest: usize = std::env::var("AFFORD_BENCH_HISTORY")
+        .ok()
+        .map(|v| {
+            v.parse()
+                .expect("AFFORD_BENCH_HISTORY: a number of attempts")
+        })
+        .unwrap_or(1_000_000);
+    let mut store = KnowledgeStore::new();
+    store.load_documents(documents, Graph::Ontology).unwrap();
+    afford::rules::entail(&store, queries, &[Graph::Ontology]).unwrap();
+    let mut writer = KnowledgeWriter::new(RuleSet::load(queries).unwrap());
+    let objects: Vec<_> = session
+        .catalogue
+        .objects
+        .iter()
+        .map(|o| (o.shape.clone().unwrap(), o.size.clone().unwrap()))
+        .collect();
+    let outcomes = [
+        Outcome::Success,
+        Outcome::PositionError,
+        Outcome::GraspError,
+        Outcome::LiftError,
+    ];
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    let mut draw = move || {
+        let (shape, size) = objects[rng.random_range(0..objects.len())].clone();
+        let grasp = Grasp::ALL[rng.random_range(0..16)];
+        let outcome = outcomes[rng.random_range(0..outcomes.len())];
+        (shape, size, grasp, outcome)
+    };
+    let policy = OntologyPolicy::new(queries, false).unwrap();
+    let voting = afford::policy::voting::VotingPolicy::new(
+        queries,
+        afford::policy::voting::Terms::EQ1,
+        afford::policy::voting::Ties::Random,
+        false,
+    )
+    .unwrap();
+    let (shape, size) = (
+        session.catalogue.objects[0].shape.clone().unwrap(),
+        session.catalogue.objects[0].size.clone().unwrap(),
+    );
+    let building = Instant::now();
+    for target in [100usize, 10_000, 1_000_000] {
+        if target > largest {
+            break;
+        }
+        while writer.attempts() < target {
+            let (s, z, grasp, outcome) = draw();
+            writer.record(&store, &s, &z, grasp, outcome).unwrap();
+            if writer.compaction_due() {
+                store = store.compacted().unwrap();
+            }
+        }
+        let built = building.elapsed().as_secs_f64();
+        // Best and mean of n reads: the best is this machine's floor whatever the load.
+        let n = 500;
+        let time = |f: &mut dyn FnMut()| {
+            let (mut best, mut total) = (f64::MAX, 0.0);
+            for _ in 0..n {
+                let started = Instant::now();
+                f();
+                let us = started.elapsed().as_secs_f64() * 1e6;
+                best = best.min(us);
+                total += us;
+            }
+            (best, total / n as f64)
+        };
+        let (vote_best, vote_mean) = time(&mut || {
+            std::hint::black_box(voting.votes(&store, &shape, &size).unwrap());
+        });
+        let (shape_term, size_term) = (Term::from(shape.clone()), Term::from(size.clone()));
+        let (evidence_best, evidence_mean) = time(&mut || {
+            std::hint::black_box(policy.evidence(&store, &shape_term, &size_term).unwrap());
+        });
+        // Recording: n more attempts, each timed with its compaction when one falls due.
+        let (mut record_best, mut record_total) = (f64::MAX, 0.0);
+        for _ in 0..n {
+            let (s, z, grasp, outcome) = draw();
+            let started = Instant::now();
+            writer.record(&store, &s, &z, grasp, outcome).unwrap();
+            if writer.compaction_due() {
+                store = store.compacted().unwrap();
+            }
+            let us = started.elapsed().as_secs_f64() * 1e6;
+            record_best = record_best.min(us);
+            record_total += us;
+        }
+        println!(
+            "history {target} attempts ({} quads, {} learned action classes, built in {built:.1} s so far): \
+             vote best {vote_best:.1} µs mean {vote_mean:.1} µs; ontology evidence best {evidence_best:.1} µs \
+             mean {evidence_mean:.1} µs; record one attempt best {record_best:.1} µs mean {:.1} µs \
+             (each over {n} runs); peak RSS {}",
+            store.oxigraph().len().unwrap(),
+            store.len(Graph::Counts).unwrap(),
+            record_total / n as f64,
             peak_rss()
         );
     }

@@ -3,9 +3,10 @@
 //! write only what is not yet known (graph `next`); `next` then becomes the new `delta` and is added
 //! to the inferred graph. The work per attempt follows what the attempt added.
 
+use crate::store::delta::Delta;
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore, StoreError, Update};
-use oxigraph::model::{GraphNameRef, NamedNode, Quad, Triple};
+use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Quad, Triple};
 use oxigraph::sparql::{PreparedSparqlUpdate, SparqlEvaluator};
 use oxigraph::store::Transaction;
 use spargebra::term::GraphNamePattern;
@@ -155,19 +156,14 @@ impl RuleSet {
         triples: &[Triple],
         graph: Graph,
     ) -> Result<Saturation, StoreError> {
-        let mut transaction = store.oxigraph().start_transaction()?;
-        let target = graph.node();
-        for triple in triples {
-            transaction.insert(triple.as_ref().in_graph(target.as_ref()));
-        }
-        let saturation = self.saturate(&mut transaction, triples)?;
-        transaction.commit()?;
-        Ok(saturation)
+        self.insert_marked_and_saturate(store, triples, &[], graph)
     }
 
     /// As [`RuleSet::insert_and_saturate`], with `marks` put in the first round's delta only:
     /// news for the rules (an attempt's `g:newAttempt`, which the counts rule reads) that no
-    /// graph keeps.
+    /// graph keeps. A store linked to a server is told what the transaction changed
+    /// ([`KnowledgeStore::note`]): the triples written, the rules' conclusions, and the counts
+    /// of the marked subjects before and after (the counts rule replaces only those).
     pub fn insert_marked_and_saturate(
         &mut self,
         store: &KnowledgeStore,
@@ -180,9 +176,45 @@ impl RuleSet {
         for triple in triples {
             transaction.insert(triple.as_ref().in_graph(target.as_ref()));
         }
+        let linked = store.remote().is_some();
+        let counted_before = if linked {
+            counts_of(&transaction, marks)?
+        } else {
+            Vec::new()
+        };
+        let mut conclusions = linked.then(Vec::new);
         let news: Vec<Triple> = triples.iter().chain(marks).cloned().collect();
-        let saturation = self.saturate(&mut transaction, &news)?;
+        let saturation = self.saturate(&mut transaction, &news, conclusions.as_mut())?;
+        let delta = match conclusions {
+            Some(conclusions) => {
+                let counted_after = counts_of(&transaction, marks)?;
+                let in_graph = |graph: Graph, triples: Vec<Triple>| {
+                    let name = GraphName::NamedNode(graph.node());
+                    triples
+                        .into_iter()
+                        .map(move |t| t.in_graph(name.clone()))
+                        .collect::<Vec<Quad>>()
+                };
+                let mut added = in_graph(graph, triples.to_vec());
+                added.extend(in_graph(self.conclusions, conclusions));
+                added.extend(
+                    counted_after
+                        .iter()
+                        .filter(|q| !counted_before.contains(q))
+                        .cloned(),
+                );
+                let removed = counted_before
+                    .into_iter()
+                    .filter(|q| !counted_after.contains(q))
+                    .collect();
+                Some(Delta { added, removed })
+            }
+            None => None,
+        };
         transaction.commit()?;
+        if let Some(delta) = delta {
+            store.note(delta);
+        }
         Ok(saturation)
     }
 
@@ -194,7 +226,7 @@ impl RuleSet {
     ) -> Result<Saturation, StoreError> {
         let triples = store.triples(graphs)?;
         let mut transaction = store.oxigraph().start_transaction()?;
-        let saturation = self.saturate(&mut transaction, &triples)?;
+        let saturation = self.saturate(&mut transaction, &triples, None)?;
         transaction.commit()?;
         Ok(saturation)
     }
@@ -217,9 +249,10 @@ impl RuleSet {
         &mut self,
         transaction: &mut Transaction<'_>,
         new: &[Triple],
+        conclusions: Option<&mut Vec<Triple>>,
     ) -> Result<Saturation, StoreError> {
         let started = std::time::Instant::now();
-        let result = self.saturate_rounds(transaction, new);
+        let result = self.saturate_rounds(transaction, new, conclusions);
         self.saturating += started.elapsed();
         result
     }
@@ -228,6 +261,7 @@ impl RuleSet {
         &mut self,
         transaction: &mut Transaction<'_>,
         new: &[Triple],
+        mut conclusions: Option<&mut Vec<Triple>>,
     ) -> Result<Saturation, StoreError> {
         let delta = GraphNameRef::NamedNode(self.delta.as_ref());
         let next = GraphNameRef::NamedNode(self.next.as_ref());
@@ -288,6 +322,9 @@ impl RuleSet {
                 transaction.insert(triple.as_ref().in_graph(delta));
             }
             saturation.inferred += current.len();
+            if let Some(conclusions) = conclusions.as_deref_mut() {
+                conclusions.extend(current.iter().cloned());
+            }
         }
         Ok(saturation)
     }
@@ -413,6 +450,23 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         }
     }
     Ok(())
+}
+
+/// The counts (counts graph) of the subjects of `marks`, as the transaction sees them.
+fn counts_of(transaction: &Transaction<'_>, marks: &[Triple]) -> Result<Vec<Quad>, StoreError> {
+    let counts = Graph::Counts.node();
+    let mut found = Vec::new();
+    for mark in marks {
+        for quad in transaction.quads_for_pattern(
+            Some(mark.subject.as_ref()),
+            None,
+            None,
+            Some(GraphNameRef::NamedNode(counts.as_ref())),
+        ) {
+            found.push(quad?);
+        }
+    }
+    Ok(found)
 }
 
 mod trigger;

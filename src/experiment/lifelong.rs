@@ -94,7 +94,7 @@ pub fn run_lifetime(
 ) -> Result<Lifetime, Error> {
     let all = protocol.orders(start.orders + orders, start.seed);
     // A store linked to a server learns the whole lifetime into one pair of graphs there.
-    runner.store.set_trial(0);
+    runner.store.set_trial(0)?;
     let mut visits = Vec::with_capacity(orders * protocol.positions());
     for (k, order) in all.iter().enumerate().skip(start.orders) {
         let record = runner.visit_order(perceived, world, order, cap, (start.seed, k as u64))?;

@@ -218,7 +218,7 @@ impl TrialRunner<'_> {
             self.writer.reset(&self.store)?;
         }
         // A store linked to a server learns into this trial's graphs there.
-        self.store.set_trial(trial);
+        self.store.set_trial(trial)?;
         self.timings.setup += started.elapsed();
         self.visit_order(perceived, world, order, cap, (seed, trial))
     }

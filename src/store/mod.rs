@@ -4,6 +4,7 @@
 //! The entry point is [`KnowledgeStore`]; SPARQL texts come from [`queries`].
 
 pub mod clock;
+pub mod delta;
 pub mod export;
 pub mod queries;
 pub mod remote;
@@ -353,18 +354,28 @@ impl KnowledgeStore {
         self.remote.as_deref()
     }
 
-    /// The store now holds trial `trial` (its server graphs are that trial's).
-    pub fn set_trial(&self, trial: u64) {
-        if let Some(remote) = &self.remote {
-            remote.set_trial(trial);
+    /// The store now holds trial `trial` (its server graphs are that trial's); what it already
+    /// learned (a loaded knowledge base) is the first thing to send.
+    pub fn set_trial(&self, trial: u64) -> Result<(), StoreError> {
+        match &self.remote {
+            Some(remote) => remote.set_trial(trial, &self.store),
+            None => Ok(()),
         }
     }
 
-    /// Send what was learned and inferred since the last call to the linked server, as one
-    /// update (nothing without a link); the number of triples sent.
+    /// What a write changed, to be sent by the next [`KnowledgeStore::publish`] (nothing
+    /// without a link).
+    pub fn note(&self, delta: delta::Delta) {
+        if let Some(remote) = &self.remote {
+            remote.note(delta);
+        }
+    }
+
+    /// Send what was noted since the last call to the linked server, as one update (nothing
+    /// without a link); the number of triples sent.
     pub fn publish(&self) -> Result<usize, StoreError> {
         match &self.remote {
-            Some(remote) => remote.publish(&self.store),
+            Some(remote) => remote.publish(),
             None => Ok(0),
         }
     }

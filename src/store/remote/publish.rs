@@ -2,22 +2,24 @@
 //! (and, in a fleet, the robot) so that nothing collides, and each attempt sent as one update.
 //!
 //! The rules run in the local in-memory store as they always do (so an experiment's results do
-//! not depend on the server); after each attempt, what the attempt added to the local learned
-//! and inferred graphs (its axioms and the rules' conclusions) is sent as ONE request, which the
-//! server applies whole or not at all: `INSERT DATA` of the new quads and, when the attempt
-//! replaced an action's count, `DELETE DATA` of the stale count before it. Nothing else is ever
-//! deleted on the server.
+//! not depend on the server); after each attempt, what the attempt changed, as the writer and
+//! the rules noted it ([`Delta`]: its axioms, the rules' conclusions, its count), is sent as ONE
+//! request, which the server applies whole or not at all: `INSERT DATA` of the new quads and,
+//! when the attempt replaced an action's count, `DELETE DATA` of the stale count before it.
+//! Nothing else is ever deleted on the server, and the local graphs are never rescanned (only
+//! once, at a trial's start, for what the store already holds).
 
 use super::Endpoint;
 use super::index::{self, GRAPH_BASE};
 use super::skolem::skolemised;
 use crate::ontology::vocab::{ENTAILED_GRAPH, LEARNED, ONTOLOGY_GRAPH};
+use crate::store::delta::Delta;
 use crate::store::{Graph, StoreError};
 use oxigraph::model::{
     BlankNode, GraphName, GraphNameRef, NamedNode, NamedOrBlankNode, Quad, Term, Triple,
 };
 use oxigraph::store::Store;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::sync::{Arc, Mutex};
 
@@ -96,14 +98,11 @@ pub struct Remote {
 #[derive(Default)]
 struct State {
     trial: u64,
-    /// The local learned and inferred quads already on the server.
-    sent: HashSet<Quad>,
-    /// Their blank nodes: a server gives each update's blank nodes fresh names, so a later
+    /// What the store changed since the last update sent: the writes the rules noted.
+    pending: Delta,
+    /// The blank nodes sent: a server gives each update's blank nodes fresh names, so a later
     /// triple that named one of them would lose its link (refused rather than sent wrong).
     blanks: HashSet<BlankNode>,
-    /// The count on the server of each action (the local quad last sent): replaced there in
-    /// the same request as the attempt, so the server holds one count per action.
-    counts: HashMap<NamedOrBlankNode, Quad>,
 }
 
 impl Remote {
@@ -123,28 +122,10 @@ impl Remote {
         }
     }
 
-    /// The trial the store now holds.
-    pub fn set_trial(&self, trial: u64) {
-        let mut state = self.state.lock().expect("no thread panics holding it");
-        state.trial = trial;
-        state.sent.clear();
-        state.blanks.clear();
-        state.counts.clear();
-    }
-
-    /// The graphs the store's queries read on the server, when they read there.
-    pub fn dataset(&self) -> Option<Vec<NamedNode>> {
-        let state = self.state.lock().expect("no thread panics holding it");
-        self.reads_server.then(|| self.graphs.dataset(state.trial))
-    }
-
-    /// Send what the local learned and inferred graphs gained since the last call, as one
-    /// update; the number of triples sent. On an error nothing is counted as sent.
-    pub fn publish(&self, store: &Store) -> Result<usize, StoreError> {
-        let mut state = self.state.lock().expect("no thread panics holding it");
-        let trial = state.trial;
-        let prefix = self.graphs.prefix(trial, self.robot);
-        let mut new = Vec::new();
+    /// The trial `store` now holds: what its learned, inferred and counts graphs hold already
+    /// (a loaded knowledge base; nothing, in a fresh trial) is read once, the first to send.
+    pub fn set_trial(&self, trial: u64, store: &Store) -> Result<(), StoreError> {
+        let mut held = Vec::new();
         for graph in [Graph::Learned, Graph::Inferred, Graph::Counts] {
             let node = graph.node();
             for quad in store.quads_for_pattern(
@@ -153,16 +134,44 @@ impl Remote {
                 None,
                 Some(GraphNameRef::NamedNode(node.as_ref())),
             ) {
-                let quad = quad?;
-                if !state.sent.contains(&quad) {
-                    new.push(quad);
-                }
+                held.push(quad?);
             }
         }
-        if new.is_empty() {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        state.trial = trial;
+        state.pending = Delta {
+            added: held,
+            removed: Vec::new(),
+        };
+        state.blanks.clear();
+        Ok(())
+    }
+
+    /// What a write changed in the local store, to go with the next update.
+    pub fn note(&self, delta: Delta) {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        state.pending.then(delta);
+    }
+
+    /// The graphs the store's queries read on the server, when they read there.
+    pub fn dataset(&self) -> Option<Vec<NamedNode>> {
+        let state = self.state.lock().expect("no thread panics holding it");
+        self.reads_server.then(|| self.graphs.dataset(state.trial))
+    }
+
+    /// Send what was noted since the last call (the attempt's own quads and conclusions, and
+    /// the counts it replaced), as one update; the number of triples added. On an error the
+    /// delta stays noted and nothing is counted as sent.
+    pub fn publish(&self) -> Result<usize, StoreError> {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        if state.pending.is_empty() {
             return Ok(0);
         }
-        if let Some(quad) = new
+        let trial = state.trial;
+        let prefix = self.graphs.prefix(trial, self.robot);
+        let delta = &state.pending;
+        if let Some(quad) = delta
+            .added
             .iter()
             .find(|q| blank_nodes(q).any(|b| state.blanks.contains(b)))
         {
@@ -175,41 +184,54 @@ impl Remote {
             });
         }
         let (learned, inferred) = (self.graphs.learned(trial), self.graphs.inferred(trial));
-        // A count replaced locally is replaced on the server, in the same request: the stale
-        // count deleted, the new one inserted (into the learned graph there, beside its action).
-        let counts_graph = GraphName::NamedNode(Graph::Counts.node());
-        let stale: Vec<&Quad> = new
-            .iter()
-            .filter(|q| q.graph_name == counts_graph)
-            .filter_map(|q| state.counts.get(&q.subject))
-            .collect();
-        let mut text = String::new();
-        if !stale.is_empty() {
-            let _ = writeln!(text, "DELETE DATA {{\nGRAPH {learned} {{");
-            for quad in &stale {
-                let _ = writeln!(
-                    text,
-                    "{} .",
-                    renamed(&Triple::from((*quad).clone()), &prefix)
-                );
+        // On the server a count sits in the learned graph, beside its action.
+        let inferred_graph = GraphName::NamedNode(Graph::Inferred.node());
+        let target = |quad: &Quad| {
+            if quad.graph_name == inferred_graph {
+                (Graph::Inferred, &inferred)
+            } else {
+                (Graph::Learned, &learned)
             }
-            text.push_str("}\n} ;\n");
+        };
+        let mut text = String::new();
+        // A replaced count is replaced on the server in the same request: the stale quad
+        // deleted, the new one inserted.
+        if !delta.removed.is_empty() {
+            text.push_str("DELETE DATA {\n");
+            for graph in [Graph::Learned, Graph::Inferred] {
+                let quads: Vec<&Quad> = delta
+                    .removed
+                    .iter()
+                    .filter(|q| target(q).0 == graph)
+                    .collect();
+                if let Some(first) = quads.first() {
+                    let _ = writeln!(text, "GRAPH {} {{", target(first).1);
+                    for quad in quads {
+                        let triple = renamed(&Triple::from(quad.clone()), &prefix);
+                        let _ = writeln!(text, "{} .", skolemised(&triple));
+                    }
+                    text.push_str("}\n");
+                }
+            }
+            text.push_str("} ;\n");
         }
         text.push_str("INSERT DATA {\n");
-        for (graph, target) in [(Graph::Learned, &learned), (Graph::Inferred, &inferred)] {
-            let local = GraphName::NamedNode(graph.node());
-            let triples: Vec<Triple> = new
+        for graph in [Graph::Learned, Graph::Inferred] {
+            let triples: Vec<Triple> = delta
+                .added
                 .iter()
-                .filter(|q| {
-                    q.graph_name == local
-                        || (graph == Graph::Learned && q.graph_name == counts_graph)
-                })
+                .filter(|q| target(q).0 == graph)
                 .map(|q| renamed(&Triple::from(q.clone()), &prefix))
                 .collect();
             if triples.is_empty() {
                 continue;
             }
-            let _ = writeln!(text, "GRAPH {target} {{");
+            let graph_iri = if graph == Graph::Inferred {
+                &inferred
+            } else {
+                &learned
+            };
+            let _ = writeln!(text, "GRAPH {graph_iri} {{");
             for triple in &triples {
                 // Oxigraph's Display of a term is its N-Triples form, valid SPARQL: no text of
                 // ours or a user's is pasted unescaped. Blank nodes go as skolem IRIs.
@@ -219,23 +241,17 @@ impl Remote {
             // The graph's index entry travels with its knowledge (the same triples each time:
             // a server keeps one copy), so every graph with knowledge is listed.
             let _ = writeln!(text, "GRAPH {} {{", index::index_graph());
-            for entry in index::entry(target, graph, Some(&self.graphs.run)) {
+            for entry in index::entry(graph_iri, graph, Some(&self.graphs.run)) {
                 let _ = writeln!(text, "{entry} .");
             }
             text.push_str("}\n");
         }
         text.push('}');
         self.endpoint.update(&text)?;
-        let count = new.len();
-        let blanks: Vec<BlankNode> = new.iter().flat_map(blank_nodes).cloned().collect();
+        let delta = std::mem::take(&mut state.pending);
+        let blanks: Vec<BlankNode> = delta.added.iter().flat_map(blank_nodes).cloned().collect();
         state.blanks.extend(blanks);
-        for quad in new.iter().filter(|q| q.graph_name == counts_graph) {
-            if let Some(old) = state.counts.insert(quad.subject.clone(), quad.clone()) {
-                state.sent.remove(&old);
-            }
-        }
-        state.sent.extend(new);
-        Ok(count)
+        Ok(delta.added.len())
     }
 }
 
