@@ -227,7 +227,8 @@ pub fn query(
 
 /// The triples of the server's graphs of the given kinds (the ontology and its entailment from
 /// their graphs, learned and inferred knowledge from the listed ones), kind by kind, each graph
-/// counted by the server as well: a graph read short is an error.
+/// counted by the server as well: a graph read short is an error. The counts held in the
+/// learned graphs come back as [`Graph::Counts`], whether or not that kind was asked for.
 pub fn read(
     endpoint: &Endpoint,
     queries: &QuerySource,
@@ -242,7 +243,13 @@ pub fn read(
     };
     let mut read = Vec::new();
     let mut sizes = HashMap::new();
+    // On a server the counts sit in the learned graphs beside their actions (no graph of their
+    // own there): they are read with the learned knowledge and returned as counts.
+    let mut counts = Vec::new();
     for kind in kinds {
+        if *kind == Graph::Counts {
+            continue;
+        }
         let names: Vec<NamedNode> = match index::kind_iri(*kind) {
             None => vec![kind.node()],
             Some(_) => listed
@@ -257,7 +264,17 @@ pub fn read(
             sizes.insert(name, got.len());
             triples.extend(got);
         }
+        if *kind == Graph::Learned {
+            let (found, rest): (Vec<Triple>, Vec<Triple>) = triples
+                .into_iter()
+                .partition(crate::knowledge::counts::is_count);
+            counts.extend(found);
+            triples = rest;
+        }
         read.push((*kind, triples));
+    }
+    if !counts.is_empty() {
+        read.push((Graph::Counts, counts));
     }
     check_sizes(endpoint, &queries.query("remote/graph_sizes.rq")?, &sizes)?;
     Ok(read)

@@ -395,7 +395,12 @@ fn a_pushed_knowledge_base_answers_as_the_file_does(kind: Kind) {
     let run = afford(&["export", "-o", &local, "--without-inferred", "--data", &kb]);
     assert_eq!(run.status, 0, "{}", run.stderr);
     let exported = std::fs::read_to_string(&exported).unwrap();
-    assert!(exported.contains("kb:Attempt00001"), "{exported}");
+    // The learned action classes came back with their counts (in the counts graph locally).
+    assert!(
+        exported.contains("kb:BoxLarge-above-largeForce-success a owl:Class")
+            && exported.contains("g:attemptCount 1 ."),
+        "{exported}"
+    );
     assert_eq!(exported, std::fs::read_to_string(&local).unwrap());
     // Pushed again under a run: `--run` reads that run's graphs, the same knowledge; a run the
     // server does not hold is refused, naming those it holds.

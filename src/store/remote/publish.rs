@@ -315,6 +315,95 @@ mod tests {
         );
     }
 
+    /// The quads of the learned, inferred and counts graphs, as a rescan would find them.
+    fn held(store: &Store) -> HashSet<Quad> {
+        [Graph::Learned, Graph::Inferred, Graph::Counts]
+            .iter()
+            .flat_map(|g| {
+                let node = g.node();
+                store
+                    .quads_for_pattern(
+                        None,
+                        None,
+                        None,
+                        Some(GraphNameRef::NamedNode(node.as_ref())),
+                    )
+                    .map(Result::unwrap)
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_noted_deltas_are_what_a_rescan_would_send() {
+        use crate::domain::{Grasp, Outcome};
+        let (store, mut writer) = crate::knowledge::empty_for_tests();
+        let endpoint = Endpoint::new("http://127.0.0.1:9/sparql", None, None).unwrap();
+        let graphs = RunGraphs {
+            run: "delta".to_owned(),
+        };
+        let store = store.with_remote(Remote::new(Arc::new(endpoint), graphs, None, false));
+        store.set_trial(0).unwrap();
+        let remote = store.remote().unwrap();
+        let pending = || remote.state.lock().unwrap().pending.clone();
+        assert!(pending().is_empty(), "a fresh trial has nothing to send");
+        let (shape, size) = (
+            NamedNode::new_unchecked(format!("{}cylinder", crate::ontology::vocab::GRASPING)),
+            NamedNode::new_unchecked(format!("{}small", crate::ontology::vocab::GRASPING)),
+        );
+        let mut sent: HashSet<Quad> = HashSet::new();
+        let attempts = [
+            (Grasp::ALL[0], Outcome::GraspError),
+            (Grasp::ALL[0], Outcome::GraspError),
+            (Grasp::ALL[3], Outcome::Success),
+            (Grasp::ALL[0], Outcome::GraspError),
+        ];
+        for (k, (grasp, outcome)) in attempts.into_iter().enumerate() {
+            writer
+                .record(&store, &shape, &size, grasp, outcome)
+                .unwrap();
+            let delta = pending();
+            // What the server holds after this update: what it held, less the removed, plus
+            // the added; it must be exactly the local graphs.
+            for quad in &delta.removed {
+                assert!(
+                    sent.remove(quad),
+                    "attempt {k}: {quad} removed but never sent"
+                );
+            }
+            sent.extend(delta.added.iter().cloned());
+            assert_eq!(sent, held(store.oxigraph()), "attempt {k}");
+            // Taken as sent (no server here).
+            remote.state.lock().unwrap().pending = Delta::default();
+            if k == 1 {
+                // The repeated attempt: its count replaced, nothing else.
+                assert_eq!(delta.removed.len(), 1, "{delta:?}");
+                assert_eq!(delta.added.len(), 1, "{delta:?}");
+            }
+        }
+        // Two attempts noted before one update: the first count never reaches the server.
+        writer
+            .record(&store, &shape, &size, Grasp::ALL[0], Outcome::GraspError)
+            .unwrap();
+        writer
+            .record(&store, &shape, &size, Grasp::ALL[0], Outcome::GraspError)
+            .unwrap();
+        let delta = pending();
+        assert_eq!(
+            (delta.added.len(), delta.removed.len()),
+            (1, 1),
+            "{delta:?}"
+        );
+        assert!(
+            delta.added[0].object.to_string().starts_with("\"5\""),
+            "{delta:?}"
+        );
+        assert!(
+            delta.removed[0].object.to_string().starts_with("\"3\""),
+            "{delta:?}"
+        );
+    }
+
     #[test]
     fn run_ids_are_checked() {
         assert!(check_run_id("2026-12-15_a").is_ok());
