@@ -94,6 +94,9 @@ pub struct PolicyOptions {
     pub switch: usize,
     /// Hybrid: use the failure diagnosis.
     pub diagnosis: bool,
+    /// The knowledge writer: a class per attempt (the paper's reading) rather than one per
+    /// (object type, grasp, outcome) met; decisions are the same.
+    pub class_per_attempt: bool,
 }
 
 impl Default for PolicyOptions {
@@ -105,6 +108,7 @@ impl Default for PolicyOptions {
             no_repeat: false,
             switch: crate::policy::hybrid::DEFAULT_SWITCH,
             diagnosis: true,
+            class_per_attempt: false,
         }
     }
 }

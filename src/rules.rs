@@ -3,9 +3,10 @@
 //! write only what is not yet known (graph `next`); `next` then becomes the new `delta` and is added
 //! to the inferred graph. The work per attempt follows what the attempt added.
 
+use crate::store::delta::Delta;
 use crate::store::queries::QuerySource;
 use crate::store::{Graph, KnowledgeStore, StoreError, Update};
-use oxigraph::model::{GraphNameRef, NamedNode, Quad, Triple};
+use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Quad, Triple};
 use oxigraph::sparql::{PreparedSparqlUpdate, SparqlEvaluator};
 use oxigraph::store::Transaction;
 use spargebra::term::GraphNamePattern;
@@ -16,6 +17,8 @@ use std::collections::HashSet;
 pub const DELTA_GRAPH: &str = "https://w3id.org/afford/graph/delta";
 /// The graph the rules write their conclusions to.
 pub const NEXT_GRAPH: &str = "https://w3id.org/afford/graph/next";
+/// The one graph a rule may delete from: the attempt counts, replaced at each attempt.
+pub const COUNTS_GRAPH: &str = crate::ontology::vocab::COUNTS_GRAPH;
 
 /// Graphs a rule must never write to.
 const PROTECTED: [&str; 5] = [
@@ -153,13 +156,65 @@ impl RuleSet {
         triples: &[Triple],
         graph: Graph,
     ) -> Result<Saturation, StoreError> {
+        self.insert_marked_and_saturate(store, triples, &[], graph)
+    }
+
+    /// As [`RuleSet::insert_and_saturate`], with `marks` put in the first round's delta only:
+    /// news for the rules (an attempt's `g:newAttempt`, which the counts rule reads) that no
+    /// graph keeps. A store linked to a server is told what the transaction changed
+    /// ([`KnowledgeStore::note`]): the triples written, the rules' conclusions, and the counts
+    /// of the marked subjects before and after (the counts rule replaces only those).
+    pub fn insert_marked_and_saturate(
+        &mut self,
+        store: &KnowledgeStore,
+        triples: &[Triple],
+        marks: &[Triple],
+        graph: Graph,
+    ) -> Result<Saturation, StoreError> {
         let mut transaction = store.oxigraph().start_transaction()?;
         let target = graph.node();
         for triple in triples {
             transaction.insert(triple.as_ref().in_graph(target.as_ref()));
         }
-        let saturation = self.saturate(&mut transaction, triples)?;
+        let linked = store.remote().is_some();
+        let counted_before = if linked {
+            counts_of(&transaction, marks)?
+        } else {
+            Vec::new()
+        };
+        let mut conclusions = linked.then(Vec::new);
+        let news: Vec<Triple> = triples.iter().chain(marks).cloned().collect();
+        let saturation = self.saturate(&mut transaction, &news, conclusions.as_mut())?;
+        let delta = match conclusions {
+            Some(conclusions) => {
+                let counted_after = counts_of(&transaction, marks)?;
+                let in_graph = |graph: Graph, triples: Vec<Triple>| {
+                    let name = GraphName::NamedNode(graph.node());
+                    triples
+                        .into_iter()
+                        .map(move |t| t.in_graph(name.clone()))
+                        .collect::<Vec<Quad>>()
+                };
+                let mut added = in_graph(graph, triples.to_vec());
+                added.extend(in_graph(self.conclusions, conclusions));
+                added.extend(
+                    counted_after
+                        .iter()
+                        .filter(|q| !counted_before.contains(q))
+                        .cloned(),
+                );
+                let removed = counted_before
+                    .into_iter()
+                    .filter(|q| !counted_after.contains(q))
+                    .collect();
+                Some(Delta { added, removed })
+            }
+            None => None,
+        };
         transaction.commit()?;
+        if let Some(delta) = delta {
+            store.note(delta);
+        }
         Ok(saturation)
     }
 
@@ -171,7 +226,7 @@ impl RuleSet {
     ) -> Result<Saturation, StoreError> {
         let triples = store.triples(graphs)?;
         let mut transaction = store.oxigraph().start_transaction()?;
-        let saturation = self.saturate(&mut transaction, &triples)?;
+        let saturation = self.saturate(&mut transaction, &triples, None)?;
         transaction.commit()?;
         Ok(saturation)
     }
@@ -194,9 +249,10 @@ impl RuleSet {
         &mut self,
         transaction: &mut Transaction<'_>,
         new: &[Triple],
+        conclusions: Option<&mut Vec<Triple>>,
     ) -> Result<Saturation, StoreError> {
         let started = std::time::Instant::now();
-        let result = self.saturate_rounds(transaction, new);
+        let result = self.saturate_rounds(transaction, new, conclusions);
         self.saturating += started.elapsed();
         result
     }
@@ -205,6 +261,7 @@ impl RuleSet {
         &mut self,
         transaction: &mut Transaction<'_>,
         new: &[Triple],
+        mut conclusions: Option<&mut Vec<Triple>>,
     ) -> Result<Saturation, StoreError> {
         let delta = GraphNameRef::NamedNode(self.delta.as_ref());
         let next = GraphNameRef::NamedNode(self.next.as_ref());
@@ -265,6 +322,9 @@ impl RuleSet {
                 transaction.insert(triple.as_ref().in_graph(delta));
             }
             saturation.inferred += current.len();
+            if let Some(conclusions) = conclusions.as_deref_mut() {
+                conclusions.extend(current.iter().cloned());
+            }
         }
         Ok(saturation)
     }
@@ -320,7 +380,9 @@ fn steps(update: &Update) -> Result<Vec<Step>, StoreError> {
         .collect())
 }
 
-/// A rule may only insert into the `next` graph: no DELETE, no graph management, no other target.
+/// A rule may only insert into the `next` graph, or replace attempt counts in the `counts` graph
+/// (the one graph it may DELETE from: counts are evidence, not entailments): no graph
+/// management, no other target.
 fn check_rule(update: &Update) -> Result<(), StoreError> {
     let refuse = |message: String| StoreError::RuleRefused {
         source_name: update.source_name.clone(),
@@ -331,7 +393,7 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         .map_err(|e| StoreError::syntax(&update.source_name, &update.text, &e))?;
     let only_insert = |found: &str| {
         refuse(format!(
-            "a rule may only INSERT into GRAPH afford:next; found {found}"
+            "a rule may only INSERT into GRAPH afford:next (or DELETE and INSERT in GRAPH afford:counts); found {found}"
         ))
     };
     for operation in &parsed.operations {
@@ -342,16 +404,27 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
                 using,
                 ..
             } => {
-                if !delete.is_empty() {
-                    return Err(only_insert("DELETE"));
-                }
                 if using.is_some() {
                     return Err(only_insert("USING"));
+                }
+                for quad in delete {
+                    let in_counts = matches!(&quad.graph_name,
+                        GraphNamePattern::NamedNode(graph) if graph.as_str() == COUNTS_GRAPH);
+                    if !in_counts {
+                        return Err(refuse(format!(
+                            "a rule may DELETE only from GRAPH afford:counts (<{COUNTS_GRAPH}>); found DELETE {}",
+                            match &quad.graph_name {
+                                GraphNamePattern::NamedNode(graph) =>
+                                    format!("in <{}>", graph.as_str()),
+                                _ => "outside it".to_owned(),
+                            }
+                        )));
+                    }
                 }
                 insert
             }
             GraphUpdateOperation::InsertData { .. } => return Err(only_insert("INSERT DATA")),
-            GraphUpdateOperation::DeleteData { .. } => return Err(only_insert("DELETE")),
+            GraphUpdateOperation::DeleteData { .. } => return Err(only_insert("DELETE DATA")),
             GraphUpdateOperation::Load { .. } => return Err(only_insert("LOAD")),
             GraphUpdateOperation::Clear { .. } => return Err(only_insert("CLEAR")),
             GraphUpdateOperation::Create { .. } => return Err(only_insert("CREATE")),
@@ -359,7 +432,8 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
         };
         for quad in insert {
             match &quad.graph_name {
-                GraphNamePattern::NamedNode(graph) if graph.as_str() == NEXT_GRAPH => {}
+                GraphNamePattern::NamedNode(graph)
+                    if graph.as_str() == NEXT_GRAPH || graph.as_str() == COUNTS_GRAPH => {}
                 GraphNamePattern::NamedNode(graph) if PROTECTED.contains(&graph.as_str()) => {
                     return Err(refuse(format!(
                         "a rule may not write into <{}>: expected INSERT {{ GRAPH afford:next {{ ... }} }}",
@@ -378,6 +452,23 @@ fn check_rule(update: &Update) -> Result<(), StoreError> {
     Ok(())
 }
 
+/// The counts (counts graph) of the subjects of `marks`, as the transaction sees them.
+fn counts_of(transaction: &Transaction<'_>, marks: &[Triple]) -> Result<Vec<Quad>, StoreError> {
+    let counts = Graph::Counts.node();
+    let mut found = Vec::new();
+    for mark in marks {
+        for quad in transaction.quads_for_pattern(
+            Some(mark.subject.as_ref()),
+            None,
+            None,
+            Some(GraphNameRef::NamedNode(counts.as_ref())),
+        ) {
+            found.push(quad?);
+        }
+    }
+    Ok(found)
+}
+
 mod trigger;
 use trigger::{fires, trigger_of};
 
@@ -392,9 +483,10 @@ mod tests {
     fn shipped_rules_load_in_order() {
         let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
         let names = rules.names();
-        assert_eq!(names.len(), 7);
+        assert_eq!(names.len(), 8);
         assert!(names[0].ends_with("10_object_type_index.ru"));
         assert!(names[6].ends_with("70_diagnosis.ru"));
+        assert!(names[7].ends_with("80_attempt_counts.ru"));
     }
 
     #[test]
@@ -469,11 +561,37 @@ mod tests {
     fn a_rule_that_deletes_is_refused() {
         let text = "DELETE WHERE { ?s ?p ?o }";
         let update = Update::parse("delete.ru", text).unwrap();
+        assert_eq!(
+            check_rule(&update).unwrap_err().to_string(),
+            format!(
+                "delete.ru: a rule may DELETE only from GRAPH afford:counts (<{COUNTS_GRAPH}>); found DELETE outside it"
+            )
+        );
+        let text = format!(
+            "DELETE {{ GRAPH <{}> {{ ?s ?p ?o }} }} WHERE {{ GRAPH <{DELTA_GRAPH}> {{ ?s ?p ?o }} }}",
+            crate::ontology::vocab::INFERRED_GRAPH
+        );
+        let update = Update::parse("delete.ru", &text).unwrap();
         assert!(
             check_rule(&update)
                 .unwrap_err()
                 .to_string()
-                .contains("DELETE")
+                .contains("found DELETE in <https://w3id.org/afford/graph/inferred>")
         );
+    }
+
+    #[test]
+    fn a_rule_may_replace_counts() {
+        let rules = RuleSet::load(&QuerySource::embedded()).unwrap();
+        let counts = rules.triggers(7);
+        assert_eq!(counts.len(), 1);
+        assert_eq!(
+            counts[0].predicates,
+            vec![NamedNode::new_unchecked(format!(
+                "{}newAttempt",
+                crate::ontology::vocab::GRASPING
+            ))]
+        );
+        assert!(counts[0].analysed);
     }
 }

@@ -365,7 +365,7 @@ impl Session {
         }
         let store = KnowledgeStore::new();
         store.load_documents(&documents, Graph::Ontology)?;
-        store.load_documents(&data, Graph::Learned)?;
+        crate::knowledge::counts::load(&store, &data)?;
         sources.queries = queries.folder.clone();
         sources.ontology = documents.iter().map(|d| d.source_name.clone()).collect();
         crate::rules::entail(&store, &queries, &[Graph::Ontology, Graph::Learned])?;

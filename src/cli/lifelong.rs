@@ -64,7 +64,10 @@ pub fn experiment(args: ExperimentArgs) -> Result<(), CliError> {
                     given: args.protocol.seed,
                 });
             }
-            Some((position, session.store.triples(&[Graph::Learned])?))
+            Some((
+                position,
+                session.store.triples(&[Graph::Learned, Graph::Counts])?,
+            ))
         }
     };
     let protocol =
@@ -124,7 +127,8 @@ pub fn experiment(args: ExperimentArgs) -> Result<(), CliError> {
                 let start = match &saved {
                     Some((position, triples)) => {
                         let rules = runner.writer.rules().clone();
-                        runner.writer = lifelong::resume(&runner.store, rules, triples.clone())?;
+                        runner.writer = lifelong::resume(&runner.store, rules, triples.clone())?
+                            .class_per_attempt(args.lifelong.class_per_attempt);
                         *position
                     }
                     None => Position {

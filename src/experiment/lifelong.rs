@@ -94,7 +94,7 @@ pub fn run_lifetime(
 ) -> Result<Lifetime, Error> {
     let all = protocol.orders(start.orders + orders, start.seed);
     // A store linked to a server learns the whole lifetime into one pair of graphs there.
-    runner.store.set_trial(0);
+    runner.store.set_trial(0)?;
     let mut visits = Vec::with_capacity(orders * protocol.positions());
     for (k, order) in all.iter().enumerate().skip(start.orders) {
         let record = runner.visit_order(perceived, world, order, cap, (start.seed, k as u64))?;
@@ -329,9 +329,12 @@ pub fn resume(
     rules: RuleSet,
     saved: Vec<Triple>,
 ) -> Result<KnowledgeWriter, Error> {
-    let learned = learned_part(saved);
+    let (counts, learned): (Vec<Triple>, Vec<Triple>) = learned_part(saved)
+        .into_iter()
+        .partition(crate::knowledge::counts::is_count);
     let mut rules = rules;
     store.insert_triples(&learned, Graph::Learned)?;
+    store.insert_triples(&counts, Graph::Counts)?;
     rules.saturate_graphs(store, &[Graph::Learned])?;
     Ok(KnowledgeWriter::resume(rules, store)?)
 }

@@ -189,7 +189,7 @@ impl TrialRunner<'_> {
             self.writer.reset(&self.store)?;
         }
         // A store linked to a server learns into this trial's graphs there.
-        self.store.set_trial(trial);
+        self.store.set_trial(trial)?;
         self.timings.setup += started.elapsed();
         self.visit_order(perceived, world, order, cap, (seed, trial))
     }
@@ -251,6 +251,10 @@ impl TrialRunner<'_> {
                 )?;
                 // Linked to a server: the attempt and its rules' conclusions, as one update.
                 self.store.publish()?;
+                if self.writer.compaction_due() {
+                    // Replaced counts stay in the store's lists until it is rebuilt.
+                    self.store = self.store.compacted()?;
+                }
                 let recorded = looked_up.elapsed();
                 in_attempts += recorded + (looked_up - started);
                 let rules = self.writer.rules().saturating() - rules_before;

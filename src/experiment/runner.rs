@@ -54,7 +54,7 @@ impl RunnerFactory<'_> {
         let rules = RuleSet::load(self.queries)?;
         Ok(TrialRunner {
             store: fresh()?,
-            writer: KnowledgeWriter::new(rules),
+            writer: KnowledgeWriter::new(rules).class_per_attempt(self.options.class_per_attempt),
             policy: self.policy()?,
             fresh_store: Some(Box::new(fresh)),
             timings: Default::default(),

@@ -4,6 +4,7 @@
 //! The entry point is [`KnowledgeStore`]; SPARQL texts come from [`queries`].
 
 pub mod clock;
+pub mod delta;
 pub mod export;
 pub mod queries;
 pub mod remote;
@@ -13,7 +14,9 @@ mod syntax;
 mod transaction_tests;
 
 use crate::ontology::load::{Document, Position};
-use crate::ontology::vocab::{self, ENTAILED_GRAPH, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH};
+use crate::ontology::vocab::{
+    self, COUNTS_GRAPH, ENTAILED_GRAPH, INFERRED_GRAPH, LEARNED_GRAPH, ONTOLOGY_GRAPH,
+};
 use oxigraph::io::{RdfFormat, RdfSerializer};
 use oxigraph::model::{GraphName, GraphNameRef, NamedNode, Term, Triple};
 use oxigraph::sparql::{
@@ -34,6 +37,9 @@ pub enum Graph {
     /// What the ontology entails, computed once at load by queries/entailment/ (class
     /// memberships through subclass chains, inverse properties both ways).
     Entailed,
+    /// How many attempts each learned action stands for (`g:attemptCount`), kept by the rules:
+    /// evidence, not OWL.
+    Counts,
 }
 
 impl Graph {
@@ -44,6 +50,7 @@ impl Graph {
             Graph::Learned => LEARNED_GRAPH,
             Graph::Inferred => INFERRED_GRAPH,
             Graph::Entailed => ENTAILED_GRAPH,
+            Graph::Counts => COUNTS_GRAPH,
         }
     }
 
@@ -143,6 +150,15 @@ pub enum StoreError {
         /// The runs the server's index lists.
         known: String,
     },
+    /// Saved knowledge that cannot be read as afford wrote it (an action without its count, a
+    /// count that is no positive integer).
+    #[error("{source_name}: {message}")]
+    Knowledge {
+        /// The file (or what was read).
+        source_name: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
     /// Serialising the store failed.
     #[error("{source_name}: cannot write: {error}")]
     Io {
@@ -172,6 +188,7 @@ impl StoreError {
                 | StoreError::BadRunId { .. }
                 | StoreError::RunExists { .. }
                 | StoreError::NoSuchRun { .. }
+                | StoreError::Knowledge { .. }
         )
     }
 
@@ -363,18 +380,28 @@ impl KnowledgeStore {
         self.remote.as_deref()
     }
 
-    /// The store now holds trial `trial` (its server graphs are that trial's).
-    pub fn set_trial(&self, trial: u64) {
-        if let Some(remote) = &self.remote {
-            remote.set_trial(trial);
+    /// The store now holds trial `trial` (its server graphs are that trial's); what it already
+    /// learned (a loaded knowledge base) is the first thing to send.
+    pub fn set_trial(&self, trial: u64) -> Result<(), StoreError> {
+        match &self.remote {
+            Some(remote) => remote.set_trial(trial, &self.store),
+            None => Ok(()),
         }
     }
 
-    /// Send what was learned and inferred since the last call to the linked server, as one
-    /// update (nothing without a link); the number of triples sent.
+    /// What a write changed, to be sent by the next [`KnowledgeStore::publish`] (nothing
+    /// without a link).
+    pub fn note(&self, delta: delta::Delta) {
+        if let Some(remote) = &self.remote {
+            remote.note(delta);
+        }
+    }
+
+    /// Send what was noted since the last call to the linked server, as one update (nothing
+    /// without a link); the number of triples sent.
     pub fn publish(&self) -> Result<usize, StoreError> {
         match &self.remote {
-            Some(remote) => remote.publish(&self.store),
+            Some(remote) => remote.publish(),
             None => Ok(0),
         }
     }
@@ -395,6 +422,41 @@ impl KnowledgeStore {
         }
         transaction.commit()?;
         Ok(())
+    }
+
+    /// Every document's triples, each into the graph `route` gives it, in one transaction.
+    pub fn load_routed(
+        &self,
+        documents: &[Document],
+        route: &dyn Fn(&oxigraph::model::Triple) -> Graph,
+    ) -> Result<(), StoreError> {
+        let mut transaction = self.store.start_transaction()?;
+        for document in documents {
+            for triple in &document.triples {
+                transaction.insert(triple.as_ref().in_graph(route(triple).node().as_ref()));
+            }
+        }
+        transaction.commit()?;
+        Ok(())
+    }
+
+    /// The same quads in a new store, linked to the same server: oxigraph's in-memory store
+    /// keeps every removed quad (and every version of a re-added one) in the lists its lookups
+    /// walk, so a store whose counts were replaced many times is rebuilt from its live quads.
+    /// The quads go in in their original order, so every query lists its rows as before.
+    pub fn compacted(&self) -> Result<Self, StoreError> {
+        let mut quads = self
+            .store
+            .iter()
+            .collect::<Result<Vec<oxigraph::model::Quad>, _>>()?;
+        // The store lists its newest quad first.
+        quads.reverse();
+        let compacted = KnowledgeStore {
+            store: Store::new()?,
+            remote: self.remote.clone(),
+        };
+        compacted.insert_quads(&quads)?;
+        Ok(compacted)
     }
 
     /// Add quads (a template's, graphs and all) in one transaction.

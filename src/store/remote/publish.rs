@@ -2,14 +2,18 @@
 //! (and, in a fleet, the robot) so that nothing collides, and each attempt sent as one update.
 //!
 //! The rules run in the local in-memory store as they always do (so an experiment's results do
-//! not depend on the server); after each attempt, what the attempt added to the local learned
-//! and inferred graphs (its axioms and the rules' conclusions) is sent as ONE `INSERT DATA`
-//! request, which the server applies whole or not at all. Nothing is ever deleted on the server.
+//! not depend on the server); after each attempt, what the attempt changed, as the writer and
+//! the rules noted it ([`Delta`]: its axioms, the rules' conclusions, its count), is sent as ONE
+//! request, which the server applies whole or not at all: `INSERT DATA` of the new quads and,
+//! when the attempt replaced an action's count, `DELETE DATA` of the stale count before it.
+//! Nothing else is ever deleted on the server, and the local graphs are never rescanned (only
+//! once, at a trial's start, for what the store already holds).
 
 use super::Endpoint;
 use super::index::{self, GRAPH_BASE};
 use super::skolem::skolemised;
 use crate::ontology::vocab::{ENTAILED_GRAPH, LEARNED, ONTOLOGY_GRAPH};
+use crate::store::delta::Delta;
 use crate::store::{Graph, StoreError};
 use oxigraph::model::{
     BlankNode, GraphName, GraphNameRef, NamedNode, NamedOrBlankNode, Quad, Term, Triple,
@@ -94,9 +98,9 @@ pub struct Remote {
 #[derive(Default)]
 struct State {
     trial: u64,
-    /// The local learned and inferred quads already on the server.
-    sent: HashSet<Quad>,
-    /// Their blank nodes: a server gives each update's blank nodes fresh names, so a later
+    /// What the store changed since the last update sent: the writes the rules noted.
+    pending: Delta,
+    /// The blank nodes sent: a server gives each update's blank nodes fresh names, so a later
     /// triple that named one of them would lose its link (refused rather than sent wrong).
     blanks: HashSet<BlankNode>,
 }
@@ -118,12 +122,35 @@ impl Remote {
         }
     }
 
-    /// The trial the store now holds.
-    pub fn set_trial(&self, trial: u64) {
+    /// The trial `store` now holds: what its learned, inferred and counts graphs hold already
+    /// (a loaded knowledge base; nothing, in a fresh trial) is read once, the first to send.
+    pub fn set_trial(&self, trial: u64, store: &Store) -> Result<(), StoreError> {
+        let mut held = Vec::new();
+        for graph in [Graph::Learned, Graph::Inferred, Graph::Counts] {
+            let node = graph.node();
+            for quad in store.quads_for_pattern(
+                None,
+                None,
+                None,
+                Some(GraphNameRef::NamedNode(node.as_ref())),
+            ) {
+                held.push(quad?);
+            }
+        }
         let mut state = self.state.lock().expect("no thread panics holding it");
         state.trial = trial;
-        state.sent.clear();
+        state.pending = Delta {
+            added: held,
+            removed: Vec::new(),
+        };
         state.blanks.clear();
+        Ok(())
+    }
+
+    /// What a write changed in the local store, to go with the next update.
+    pub fn note(&self, delta: Delta) {
+        let mut state = self.state.lock().expect("no thread panics holding it");
+        state.pending.then(delta);
     }
 
     /// The graphs the store's queries read on the server, when they read there.
@@ -132,31 +159,19 @@ impl Remote {
         self.reads_server.then(|| self.graphs.dataset(state.trial))
     }
 
-    /// Send what the local learned and inferred graphs gained since the last call, as one
-    /// update; the number of triples sent. On an error nothing is counted as sent.
-    pub fn publish(&self, store: &Store) -> Result<usize, StoreError> {
+    /// Send what was noted since the last call (the attempt's own quads and conclusions, and
+    /// the counts it replaced), as one update; the number of triples added. On an error the
+    /// delta stays noted and nothing is counted as sent.
+    pub fn publish(&self) -> Result<usize, StoreError> {
         let mut state = self.state.lock().expect("no thread panics holding it");
-        let trial = state.trial;
-        let prefix = self.graphs.prefix(trial, self.robot);
-        let mut new = Vec::new();
-        for graph in [Graph::Learned, Graph::Inferred] {
-            let node = graph.node();
-            for quad in store.quads_for_pattern(
-                None,
-                None,
-                None,
-                Some(GraphNameRef::NamedNode(node.as_ref())),
-            ) {
-                let quad = quad?;
-                if !state.sent.contains(&quad) {
-                    new.push(quad);
-                }
-            }
-        }
-        if new.is_empty() {
+        if state.pending.is_empty() {
             return Ok(0);
         }
-        if let Some(quad) = new
+        let trial = state.trial;
+        let prefix = self.graphs.prefix(trial, self.robot);
+        let delta = &state.pending;
+        if let Some(quad) = delta
+            .added
             .iter()
             .find(|q| blank_nodes(q).any(|b| state.blanks.contains(b)))
         {
@@ -169,18 +184,54 @@ impl Remote {
             });
         }
         let (learned, inferred) = (self.graphs.learned(trial), self.graphs.inferred(trial));
-        let mut text = String::from("INSERT DATA {\n");
-        for (graph, target) in [(Graph::Learned, &learned), (Graph::Inferred, &inferred)] {
-            let local = GraphName::NamedNode(graph.node());
-            let triples: Vec<Triple> = new
+        // On the server a count sits in the learned graph, beside its action.
+        let inferred_graph = GraphName::NamedNode(Graph::Inferred.node());
+        let target = |quad: &Quad| {
+            if quad.graph_name == inferred_graph {
+                (Graph::Inferred, &inferred)
+            } else {
+                (Graph::Learned, &learned)
+            }
+        };
+        let mut text = String::new();
+        // A replaced count is replaced on the server in the same request: the stale quad
+        // deleted, the new one inserted.
+        if !delta.removed.is_empty() {
+            text.push_str("DELETE DATA {\n");
+            for graph in [Graph::Learned, Graph::Inferred] {
+                let quads: Vec<&Quad> = delta
+                    .removed
+                    .iter()
+                    .filter(|q| target(q).0 == graph)
+                    .collect();
+                if let Some(first) = quads.first() {
+                    let _ = writeln!(text, "GRAPH {} {{", target(first).1);
+                    for quad in quads {
+                        let triple = renamed(&Triple::from(quad.clone()), &prefix);
+                        let _ = writeln!(text, "{} .", skolemised(&triple));
+                    }
+                    text.push_str("}\n");
+                }
+            }
+            text.push_str("} ;\n");
+        }
+        text.push_str("INSERT DATA {\n");
+        for graph in [Graph::Learned, Graph::Inferred] {
+            let triples: Vec<Triple> = delta
+                .added
                 .iter()
-                .filter(|q| q.graph_name == local)
+                .filter(|q| target(q).0 == graph)
                 .map(|q| renamed(&Triple::from(q.clone()), &prefix))
                 .collect();
             if triples.is_empty() {
                 continue;
             }
-            let _ = writeln!(text, "GRAPH {target} {{");
+            let graph_iri = if graph == Graph::Inferred {
+                &inferred
+            } else {
+                &learned
+            };
+            let _ = writeln!(text, "GRAPH {graph_iri} {{");
             for triple in &triples {
                 // Oxigraph's Display of a term is its N-Triples form, valid SPARQL: no text of
                 // ours or a user's is pasted unescaped. Blank nodes go as skolem IRIs.
@@ -190,18 +241,17 @@ impl Remote {
             // The graph's index entry travels with its knowledge (the same triples each time:
             // a server keeps one copy), so every graph with knowledge is listed.
             let _ = writeln!(text, "GRAPH {} {{", index::index_graph());
-            for entry in index::entry(target, graph, Some(&self.graphs.run)) {
+            for entry in index::entry(graph_iri, graph, Some(&self.graphs.run)) {
                 let _ = writeln!(text, "{entry} .");
             }
             text.push_str("}\n");
         }
         text.push('}');
         self.endpoint.update(&text)?;
-        let count = new.len();
-        let blanks: Vec<BlankNode> = new.iter().flat_map(blank_nodes).cloned().collect();
+        let delta = std::mem::take(&mut state.pending);
+        let blanks: Vec<BlankNode> = delta.added.iter().flat_map(blank_nodes).cloned().collect();
         state.blanks.extend(blanks);
-        state.sent.extend(new);
-        Ok(count)
+        Ok(delta.added.len())
     }
 }
 
@@ -262,6 +312,95 @@ mod tests {
         assert_eq!(
             graphs.learned(3).as_str(),
             "https://w3id.org/afford/graph/run/lab-1/trial/00003/learned"
+        );
+    }
+
+    /// The quads of the learned, inferred and counts graphs, as a rescan would find them.
+    fn held(store: &Store) -> HashSet<Quad> {
+        [Graph::Learned, Graph::Inferred, Graph::Counts]
+            .iter()
+            .flat_map(|g| {
+                let node = g.node();
+                store
+                    .quads_for_pattern(
+                        None,
+                        None,
+                        None,
+                        Some(GraphNameRef::NamedNode(node.as_ref())),
+                    )
+                    .map(Result::unwrap)
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_noted_deltas_are_what_a_rescan_would_send() {
+        use crate::domain::{Grasp, Outcome};
+        let (store, mut writer) = crate::knowledge::empty_for_tests();
+        let endpoint = Endpoint::new("http://127.0.0.1:9/sparql", None, None).unwrap();
+        let graphs = RunGraphs {
+            run: "delta".to_owned(),
+        };
+        let store = store.with_remote(Remote::new(Arc::new(endpoint), graphs, None, false));
+        store.set_trial(0).unwrap();
+        let remote = store.remote().unwrap();
+        let pending = || remote.state.lock().unwrap().pending.clone();
+        assert!(pending().is_empty(), "a fresh trial has nothing to send");
+        let (shape, size) = (
+            NamedNode::new_unchecked(format!("{}cylinder", crate::ontology::vocab::GRASPING)),
+            NamedNode::new_unchecked(format!("{}small", crate::ontology::vocab::GRASPING)),
+        );
+        let mut sent: HashSet<Quad> = HashSet::new();
+        let attempts = [
+            (Grasp::ALL[0], Outcome::GraspError),
+            (Grasp::ALL[0], Outcome::GraspError),
+            (Grasp::ALL[3], Outcome::Success),
+            (Grasp::ALL[0], Outcome::GraspError),
+        ];
+        for (k, (grasp, outcome)) in attempts.into_iter().enumerate() {
+            writer
+                .record(&store, &shape, &size, grasp, outcome)
+                .unwrap();
+            let delta = pending();
+            // What the server holds after this update: what it held, less the removed, plus
+            // the added; it must be exactly the local graphs.
+            for quad in &delta.removed {
+                assert!(
+                    sent.remove(quad),
+                    "attempt {k}: {quad} removed but never sent"
+                );
+            }
+            sent.extend(delta.added.iter().cloned());
+            assert_eq!(sent, held(store.oxigraph()), "attempt {k}");
+            // Taken as sent (no server here).
+            remote.state.lock().unwrap().pending = Delta::default();
+            if k == 1 {
+                // The repeated attempt: its count replaced, nothing else.
+                assert_eq!(delta.removed.len(), 1, "{delta:?}");
+                assert_eq!(delta.added.len(), 1, "{delta:?}");
+            }
+        }
+        // Two attempts noted before one update: the first count never reaches the server.
+        writer
+            .record(&store, &shape, &size, Grasp::ALL[0], Outcome::GraspError)
+            .unwrap();
+        writer
+            .record(&store, &shape, &size, Grasp::ALL[0], Outcome::GraspError)
+            .unwrap();
+        let delta = pending();
+        assert_eq!(
+            (delta.added.len(), delta.removed.len()),
+            (1, 1),
+            "{delta:?}"
+        );
+        assert!(
+            delta.added[0].object.to_string().starts_with("\"5\""),
+            "{delta:?}"
+        );
+        assert!(
+            delta.removed[0].object.to_string().starts_with("\"3\""),
+            "{delta:?}"
         );
     }
 
