@@ -757,24 +757,17 @@ mod tests {
     #[test]
     fn resume_continues_numbering_and_types() {
         let (store, mut writer, _) = setup();
-        writer
-            .record(
-                &store,
-                &g("box"),
-                &g("large"),
-                Grasp::new(Region::Middle, Force::Large),
-                Outcome::Success,
-            )
-            .unwrap();
-        writer
-            .record(
-                &store,
-                &g("box"),
-                &g("large"),
-                Grasp::new(Region::Middle, Force::Large),
-                Outcome::Success,
-            )
-            .unwrap();
+        for _ in 0..2 {
+            writer
+                .record(
+                    &store,
+                    &g("box"),
+                    &g("large"),
+                    Grasp::new(Region::Middle, Force::Large),
+                    Outcome::Success,
+                )
+                .unwrap();
+        }
         let resumed = KnowledgeWriter::resume(writer.rules().clone(), &store).unwrap();
         assert_eq!(resumed.attempts(), 2);
         assert_eq!(resumed.actions.len(), 1);

@@ -51,15 +51,7 @@ fn curves(context: &Context<'_>, plan: &[Figure]) -> Vec<CurveSpec> {
     let mut seen = HashSet::new();
     let mut all = Vec::new();
     for figure in plan {
-        let specs: Vec<CurveSpec> = match &figure.sweep {
-            None => figure.curves.clone(),
-            Some(sweep) => figure
-                .curves
-                .iter()
-                .flat_map(|spec| (0..sweep.len()).map(move |i| sweep.at(spec, i).0))
-                .collect(),
-        };
-        for spec in specs {
+        for spec in super::figure_curves(figure) {
             let spec = context.normalised(&spec);
             if seen.insert(spec.key()) {
                 all.push(spec);
